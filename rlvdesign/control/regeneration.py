@@ -17,6 +17,13 @@ Loops are tuned in parallel worker processes (BLAS pinned to one thread per
 process) with a progress bar. ``--check`` only compares the input digests of
 the committed tables with the current inputs (no guidance solve, no tuning)
 and exits 1 naming every stale table and changed input.
+
+:func:`regenerate` and :func:`check` read the design files of ``designs/`` by
+default; ``designs_dir`` points them at a copy (a vehicle of one's own), whose
+tables and reference then go to its ``gains/`` folder. The atmosphere and the
+aerodynamic table are those of :meth:`PhysicalModels.from_designs
+<rlvdesign.dynamics.physical_models.PhysicalModels.from_designs>`, i.e. the
+shipped ``environment.toml`` and ``designs/`` + ``[aero] table``.
 """
 
 from __future__ import annotations
@@ -29,15 +36,14 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from multiprocessing import get_context
 from pathlib import Path
-from typing import Sequence
+from typing import Collection, Sequence
 
-from ..design import DesignError
+from ..design import DESIGNS_DIR, DesignError
 from ..designs import (
     ControlSettings,
     Evaluation,
     Requirements,
     Tuning,
-    design_path,
     load_control,
     load_guidance,
     load_scenario,
@@ -110,28 +116,45 @@ class LoopOutcome:
     cpu_time_s: float
 
 
-def input_paths(reference_path: Path = REFERENCE_FILE) -> dict[str, Path]:
-    """Files whose digests head the gain tables."""
-    vehicle_path = design_path("vehicle.toml")
+def input_paths(reference_path: Path = REFERENCE_FILE, designs_dir: Path = DESIGNS_DIR) -> dict[str, Path]:
+    """Files whose digests head the gain tables.
+
+    Parameters
+    ----------
+    reference_path : Path
+        The reference trajectory file.
+    designs_dir : Path
+        Folder of the vehicle, guidance, scenario and control files (default
+        ``designs/``). The aerodynamic table and the environment are the files
+        the physical models read: under ``designs/`` (module docstring).
+    """
+    vehicle_path = designs_dir / "vehicle.toml"
     vehicle = load_vehicle(vehicle_path)
     return {
         "vehicle": vehicle_path,
-        "aero_table": design_path(vehicle.aero.table),
-        "environment": design_path("environment.toml"),
-        "guidance": design_path("guidance.toml"),
-        "scenario": design_path("scenarios/nominal.toml"),
-        "control": design_path("control.toml"),
+        "aero_table": DESIGNS_DIR / vehicle.aero.table,
+        "environment": DESIGNS_DIR / "environment.toml",
+        "guidance": designs_dir / "guidance.toml",
+        "scenario": designs_dir / "scenarios/nominal.toml",
+        "control": designs_dir / "control.toml",
         "reference": reference_path,
     }
 
 
-def table_files(control: ControlSettings) -> dict[str, str]:
-    """Gain-table file of each design configuration (one file per design)."""
+def table_files(control: ControlSettings, control_path: Path = DESIGNS_DIR / "control.toml") -> dict[str, str]:
+    """Gain-table file of each design configuration (one file per design).
+
+    Parameters
+    ----------
+    control : ControlSettings
+    control_path : Path
+        The file ``control`` was read from (named in the error).
+    """
     files: dict[str, str] = {}
     for name, actuation in control.actuation.items():
         if files.setdefault(actuation.design, actuation.gain_table) != actuation.gain_table:
             raise DesignError(
-                design_path("control.toml"),
+                control_path,
                 f"actuation.{name}.gain_table",
                 f"configurations designed on {actuation.design!r} must share one table, {files[actuation.design]!r}",
             )
@@ -141,12 +164,18 @@ def table_files(control: ControlSettings) -> dict[str, str]:
 # -- the reference ------------------------------------------------------------------------
 
 
-def solve_reference() -> ReferenceTrajectory:
-    """First guidance solution of the nominal scenario, from its initial conditions."""
+def solve_reference(designs_dir: Path = DESIGNS_DIR) -> ReferenceTrajectory:
+    """First guidance solution of the nominal scenario, from its initial conditions.
+
+    Parameters
+    ----------
+    designs_dir : Path
+        Folder of the vehicle, guidance and nominal scenario files (default ``designs/``).
+    """
     from ..guidance.models import guidance_for, initial_state
 
-    scenario = load_scenario()
-    guidance = guidance_for(load_vehicle(), scenario, load_guidance())
+    scenario = load_scenario(designs_dir / "scenarios/nominal.toml")
+    guidance = guidance_for(load_vehicle(designs_dir / "vehicle.toml"), scenario, load_guidance(designs_dir / "guidance.toml"))
     result = guidance.solve(0.0, initial_state(scenario), attitude_fixed=scenario.initial.quaternion is not None)
     if not result.feasible:
         raise RuntimeError(f"the nominal guidance solution is not feasible: {result.reason}")
@@ -264,7 +293,12 @@ class Regeneration:
 
 
 def regenerate(
-    workers: int, progress: bool = True, stream=sys.stdout, output_dir: Path = GAINS_DIR
+    workers: int,
+    progress: bool = True,
+    stream=sys.stdout,
+    output_dir: Path | None = None,
+    designs_dir: Path = DESIGNS_DIR,
+    configurations: Collection[str] | None = None,
 ) -> Regeneration:
     """Solve the reference, design every loop, write the tables.
 
@@ -276,26 +310,40 @@ def regenerate(
         Show a progress bar (standard error).
     stream : file
         Where the slot-by-requirement tables are printed.
-    output_dir : Path
-        Folder of the tables and the reference file (default ``designs/gains``).
+    output_dir : Path, optional
+        Folder of the tables and the reference file (default ``designs_dir / "gains"``).
+    designs_dir : Path
+        Folder of the design files read (default ``designs/``): vehicle.toml,
+        guidance.toml, control.toml, scenarios/nominal.toml.
+    configurations : collection of str, optional
+        Design configurations to regenerate (``"tvc"``, ``"control-moment"``);
+        default all. The others' tables are left as they are.
     """
     from ..dynamics.control_design import ControlDesignModel
+    from ..dynamics.physical_models import PhysicalModels
 
-    control = load_control()
-    vehicle = load_vehicle()
-    files = table_files(control)
+    control_path = designs_dir / "control.toml"
+    control = load_control(control_path)
+    vehicle = load_vehicle(designs_dir / "vehicle.toml")
+    files = table_files(control, control_path)
+    unknown = set(configurations or ()) - set(files)
+    if unknown:
+        raise ValueError(f"unknown design configurations {sorted(unknown)}; control.toml designs {', '.join(files)}")
+    files = {design: name for design, name in files.items() if configurations is None or design in configurations}
+    output_dir = designs_dir / GAINS_DIR.name if output_dir is None else output_dir
     start = time.perf_counter()
-    reference = solve_reference()
+    reference = solve_reference(designs_dir)
     reference_time = time.perf_counter() - start
     output_dir.mkdir(parents=True, exist_ok=True)
     reference_path = output_dir / REFERENCE_FILE.name
     reference.write_csv(reference_path)
     slots = reference_slots(reference, control.schedule.slot_count)
-    linearisation = Linearisation(ControlDesignModel(), vehicle, control.authority, control.evaluation.rank_tolerance)
+    model = ControlDesignModel(PhysicalModels.from_designs(vehicle))
+    linearisation = Linearisation(model, vehicle, control.authority, control.evaluation.rank_tolerance)
     linearised = [linearisation.linearise(point) for point in design_points(reference, slots)]
     outcomes = run_tasks(loop_tasks(linearised, linearisation, control, files), workers, progress)
     by_loop = {(o.design, o.slot, o.plane): o for o in outcomes}
-    digests = input_digests(input_paths(reference_path))
+    digests = input_digests(input_paths(reference_path, designs_dir))
     tables = {}
     for design, file_name in files.items():
         rows = tuple(
@@ -335,16 +383,27 @@ def print_table(table: GainTable, stream=sys.stdout) -> None:
     print(f"{met} of {2 * len(table.slots)} loops meet all five requirements", file=stream)
 
 
-def check(stream=sys.stdout) -> int:
-    """Compare the committed tables' input digests with the current inputs; 0 when current."""
-    control = load_control()
+def check(stream=sys.stdout, designs_dir: Path = DESIGNS_DIR) -> int:
+    """Compare the committed tables' input digests with the current inputs; 0 when current.
+
+    Parameters
+    ----------
+    stream : file
+        Where each table's verdict is printed.
+    designs_dir : Path
+        Folder of the design files and of their ``gains/`` (default ``designs/``).
+    """
+    control_path = designs_dir / "control.toml"
+    control = load_control(control_path)
+    gains_dir = designs_dir / GAINS_DIR.name
+    reference_path = gains_dir / REFERENCE_FILE.name
     stale = 0
-    if not REFERENCE_FILE.exists():
-        print(f"stale: {REFERENCE_FILE} is missing", file=stream)
+    if not reference_path.exists():
+        print(f"stale: {reference_path} is missing", file=stream)
         return 1
-    current: InputDigests = input_digests(input_paths())
-    for design, file_name in table_files(control).items():
-        path = GAINS_DIR / file_name
+    current: InputDigests = input_digests(input_paths(reference_path, designs_dir))
+    for design, file_name in table_files(control, control_path).items():
+        path = gains_dir / file_name
         if not path.exists():
             print(f"stale: {path} is missing", file=stream)
             stale += 1

@@ -20,10 +20,11 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
-from ..control.tables import load_gain_table
+from ..control.tables import GAINS_DIR, load_gain_table
 from ..designs import ControlSettings, GuidanceSettings, Scenario, Vehicle, load_control, load_guidance, load_vehicle
 from ..dynamics.evaluation import GeneratedModel
 from ..dynamics.physical_models import PhysicalModels
@@ -56,12 +57,36 @@ class FlightDesigns:
     guidance : GuidanceSettings
     control : ControlSettings
     simulation : SimulationSettings
+    gains_dir : Path
+        Folder of the gain tables that ``control``'s configurations name
+        (default ``designs/gains``).
     """
 
     vehicle: Vehicle = field(default_factory=load_vehicle)
     guidance: GuidanceSettings = field(default_factory=load_guidance)
     control: ControlSettings = field(default_factory=load_control)
     simulation: SimulationSettings = field(default_factory=load_simulation_settings)
+    gains_dir: Path = GAINS_DIR
+
+    @classmethod
+    def from_directory(cls, designs_dir: Path) -> FlightDesigns:
+        """The design files of a folder laid out as ``designs/`` (e.g. a modified copy).
+
+        Parameters
+        ----------
+        designs_dir : Path
+            Holds vehicle.toml, guidance.toml, control.toml, simulation.toml
+            and the gain tables under ``gains/``. The atmosphere and the
+            aerodynamic table come from
+            :meth:`rlvdesign.dynamics.physical_models.PhysicalModels.from_designs`.
+        """
+        return cls(
+            vehicle=load_vehicle(designs_dir / "vehicle.toml"),
+            guidance=load_guidance(designs_dir / "guidance.toml"),
+            control=load_control(designs_dir / "control.toml"),
+            simulation=load_simulation_settings(designs_dir / "simulation.toml"),
+            gains_dir=designs_dir / GAINS_DIR.name,
+        )
 
 
 def simulate(
@@ -123,7 +148,7 @@ def simulate(
     if scenario.initial.quaternion is None:
         x0[QUATERNION] = start_reference.quaternion
 
-    pitch, yaw = gain_schedules(load_gain_table(configuration.gain_table), control.schedule.interpolate_gains)
+    pitch, yaw = gain_schedules(load_gain_table(designs.gains_dir / configuration.gain_table), control.schedule.interpolate_gains)
     autopilot = Autopilot(
         pitch,
         yaw,
