@@ -23,7 +23,11 @@ Each model becomes one module that imports only ``math`` and ``numpy``:
 
 Common subexpressions are eliminated (``sympy.cse``) over all outputs of a
 function together, so ``f``, ``A`` and ``B`` share their work; only the
-non-zero entries of ``A`` and ``B`` are computed.
+non-zero entries of ``A`` and ``B`` are computed. The vectorised ``rates`` of
+a model with Jacobians is printed from that same elimination, keeping only
+the subexpressions ``f`` needs: it computes ``f`` with exactly the arithmetic
+of ``jacobians``, so code that integrates with ``rates`` and linearises with
+``jacobians`` (the SCvx discretisation) sees one ``f`` to the last bit.
 """
 
 from __future__ import annotations
@@ -79,17 +83,30 @@ def _read_inputs(printer: _Printer, spec: ModelSpec, used: set, with_partials: b
     return lines
 
 
+def _eliminate(outputs: Sequence[sp.Expr]) -> tuple[list, list]:
+    """Common subexpressions of ``outputs`` taken together: ``(replacements, reduced outputs)``."""
+    return sp.cse(list(outputs), symbols=sp.numbered_symbols("_t"), order="none")
+
+
+def _body(printer: _Printer, elimination: tuple[list, list], count: int | None = None) -> tuple[list[str], list[str], set]:
+    """Assignments, printed outputs and free symbols used, for the first ``count``
+    outputs of an elimination (all by default), with only the subexpressions they need."""
+    replacements, reduced = elimination
+    reduced = [sp.sympify(expr) for expr in reduced[:count]]
+    needed = set().union(*(expr.free_symbols for expr in reduced))
+    kept = []
+    for symbol, value in reversed(replacements):
+        if symbol in needed:
+            kept.append((symbol, value))
+            needed |= value.free_symbols
+    kept.reverse()
+    lines = [f"{symbol.name} = {printer.expression(value)}" for symbol, value in kept]
+    return lines, [printer.expression(expr) for expr in reduced], needed - {symbol for symbol, _ in kept}
+
+
 def _cse_body(printer: _Printer, outputs: Sequence[sp.Expr]) -> tuple[list[str], list[str], set]:
     """Common subexpressions as assignments, the printed outputs, and the free symbols used."""
-    replacements, reduced = sp.cse(list(outputs), symbols=sp.numbered_symbols("_t"), order="none")
-    lines = [f"{symbol.name} = {printer.expression(value)}" for symbol, value in replacements]
-    defined = {symbol for symbol, _ in replacements}
-    used = set()
-    for _, value in replacements:
-        used |= value.free_symbols
-    for expr in reduced:
-        used |= sp.sympify(expr).free_symbols
-    return lines, [printer.expression(expr) for expr in reduced], used - defined
+    return _body(printer, _eliminate(outputs))
 
 
 def _function(name: str, arguments: str, body: Iterable[str]) -> str:
@@ -110,8 +127,13 @@ def _shape_line() -> str:
     return "shape = numpy.broadcast_shapes(x.shape[:-1], u.shape[:-1], e.shape[:-1])"
 
 
-def _rates_function(spec: ModelSpec, printer: _Printer) -> str:
-    lines, printed, used = _cse_body(printer, spec.rates)
+def _rates_function(spec: ModelSpec, printer: _Printer, jacobian_elimination: tuple[list, list] | None = None) -> str:
+    """``rates`` (vectorised) or ``rates_scalar``; from ``jacobian_elimination``
+    (that of :func:`_jacobian_entries`, whose first outputs are ``f``) when given."""
+    if jacobian_elimination is None:
+        lines, printed, used = _cse_body(printer, spec.rates)
+    else:
+        lines, printed, used = _body(printer, jacobian_elimination, len(spec.rates))
     head = _read_inputs(printer, spec, used, with_partials=False)
     if not printer.vectorised:
         return _function("rates_scalar", "x, u, e, p, values", head + lines + [f"return [{', '.join(printed)}]"])
@@ -121,14 +143,19 @@ def _rates_function(spec: ModelSpec, printer: _Printer) -> str:
     return _function("rates", "x, u, e, p, values", head + lines + tail + ["return f"])
 
 
-def _jacobians_function(spec: ModelSpec, printer: _Printer) -> str:
+def _jacobian_entries(spec: ModelSpec) -> list[tuple[str, tuple[int, ...], sp.Expr]]:
+    """``(array, index, expression)`` of every entry of ``f`` and of the non-zero entries of ``A`` and ``B``, ``f`` first."""
     a, b = model_jacobians(spec)
     entries = [("f", (i,), expr) for i, expr in enumerate(spec.rates)]
     for name, matrix in (("A", a), ("B", b)):
         entries += [
             (name, (i, j), matrix[i, j]) for i in range(matrix.rows) for j in range(matrix.cols) if matrix[i, j] != 0
         ]
-    lines, printed, used = _cse_body(printer, [expr for _, _, expr in entries])
+    return entries
+
+
+def _jacobians_function(spec: ModelSpec, printer: _Printer, entries: list, elimination: tuple[list, list]) -> str:
+    lines, printed, used = _body(printer, elimination)
     head = _read_inputs(printer, spec, used, with_partials=True)
     n, m = len(spec.states), len(spec.inputs)
     tail = [
@@ -171,9 +198,11 @@ def generate_source(spec: ModelSpec) -> str:
     )
     text += _arguments_functions(spec, vectorised, "")
     text += _arguments_functions(spec, scalar, "_scalar")
-    text += _rates_function(spec, vectorised)
+    entries = _jacobian_entries(spec) if spec.with_jacobians else None
+    elimination = _eliminate([expr for _, _, expr in entries]) if entries else None
+    text += _rates_function(spec, vectorised, elimination)
     text += _rates_function(spec, scalar)
-    if spec.with_jacobians:
-        text += _jacobians_function(spec, vectorised)
+    if entries:
+        text += _jacobians_function(spec, vectorised, entries, elimination)
     text += f"ARGUMENTS = {{{argument_table}}}\n"
     return text
