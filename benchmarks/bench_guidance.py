@@ -2,9 +2,11 @@
 
 Prints, at K = 50 and K = 100, for the nominal scenario: the one-time model
 load, the cold solve (wall, summed solver time, iterations, first feasible
-iteration, verdicts), the mean discretisation time per iteration, the ratio
-of total wall time to summed solver time, and warm re-solves from states
-along the nominal solution at t = 10, 20, ..., 80 s. Then the robustness
+iteration, verdicts), the ratio of total wall time to summed solver time,
+the split of the SCvx iterations (discretisation, assembly, solver,
+assessment, other: per iteration and as a share of the solver time; the
+first call's initialisation, the point-mass solve and its lift, apart), and
+warm re-solves from states along the nominal solution at t = 10, 20, ..., 80 s. Then the robustness
 campaign of ``[robustness]`` in ``guidance.toml`` at the design file's K:
 both rates and every failure with its seed and reason.
 
@@ -31,15 +33,41 @@ FEASIBLE_WITHIN = 15
 WARM_FEASIBLE_WITHIN, WARM_CONVERGED_WITHIN = 4, 8
 
 
+#: Parts of an SCvx iteration: (label, Iteration attribute).
+PARTS = (
+    ("discretisation", "discretisation_time_s"),
+    ("assembly", "assembly_time_s"),
+    ("solver", "solver_time_s"),
+    ("assessment", "assessment_time_s"),
+)
+
+
+def _split(history) -> dict[str, float]:
+    """Summed time of each part of the iterations [s], with ``other`` the rest of their wall time."""
+    parts = {label: sum(getattr(it, name) for it in history) for label, name in PARTS}
+    parts["other"] = sum(it.wall_time_s for it in history) - sum(parts.values())
+    return parts
+
+
 def _solve_line(label: str, result) -> str:
-    iterations = max(result.iterations, 1)
-    discretisation = sum(it.discretisation_time_s for it in result.history) / iterations
+    parts = _split(result.history)
     ratio = result.wall_time_s / max(result.solver_time_s, 1e-12)
+    non_solver = sum(parts.values()) - parts["solver"]
     return (
         f"{label:14s} wall {result.wall_time_s:6.2f} s  solver {result.solver_time_s:6.2f} s  wall/solver {ratio:5.2f}  "
         f"iterations {result.iterations:2d}  first feasible {result.first_feasible_iteration}  "
         f"feasible {result.feasible}  converged {result.converged}  m_f {result.final_mass_kg:7.1f} kg  "
-        f"t_f {result.final_time_s:6.2f} s  discretisation {1e3 * discretisation:5.1f} ms/iteration"
+        f"t_f {result.final_time_s:6.2f} s  non-solver {100.0 * non_solver / max(parts['solver'], 1e-12):5.1f} % of solver"
+    )
+
+
+def _split_line(history) -> str:
+    """Per-iteration means of every part of ``history`` and their shares of the solver time."""
+    parts = _split(history)
+    iterations = max(len(history), 1)
+    solver = max(parts["solver"], 1e-12)
+    return "per iteration: " + ", ".join(
+        f"{label} {1e3 * value / iterations:.1f} ms ({100.0 * value / solver:.1f} %)" for label, value in parts.items()
     )
 
 
@@ -51,18 +79,16 @@ def _nodes(nodes: int, settings, vehicle, scenario) -> None:
     print(f"K = {nodes}: model load {load_s:.2f} s (generated code cached on disk)", flush=True)
     cold = guidance.solve(0.0, initial_state(scenario), attitude_fixed=False)
     print("  " + _solve_line("cold", cold), flush=True)
-    iterations = [it for it in cold.history]
-    print(
-        f"  per iteration: solver {1e3 * np.mean([it.solver_time_s for it in iterations]):.1f} ms, "
-        f"discretisation {1e3 * np.mean([it.discretisation_time_s for it in iterations]):.1f} ms, "
-        f"wall {1e3 * np.mean([it.wall_time_s for it in iterations]):.1f} ms",
-        flush=True,
-    )
+    initialisation = cold.wall_time_s - sum(it.wall_time_s for it in cold.history)
+    print(f"  cold, {_split_line(cold.history)}; initialisation (point-mass solve, lift) {initialisation:.2f} s", flush=True)
     if not cold.feasible:
         return
+    warm_history = []
     for time_s in WARM_TIMES_S:
         warm = guidance.solve(time_s, cold.reference(time_s).state, attitude_fixed=True, previous=cold)
+        warm_history += warm.history
         print("  " + _solve_line(f"warm t={time_s:4.0f} s", warm), flush=True)
+    print(f"  warm re-solves, {_split_line(warm_history)}", flush=True)
 
 
 def _campaign(settings, vehicle, scenario) -> None:

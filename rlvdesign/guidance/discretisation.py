@@ -14,12 +14,28 @@ each reference node the nonlinear state and its sensitivities
 * ``dP_+/dtau  = sigma (A P_+ + B lambda_+)``,      ``P_+(0) = 0``
 * ``dP_s/dtau  = sigma A P_s + f``,                 ``P_s(0) = 0``
 
-are integrated together with vectorised RK4 (all intervals at once), with a
-substep of at most ``max_substep_s`` of physical time (the weathervane mode,
+are integrated with vectorised RK4 (all intervals at once), with a substep
+of at most ``max_substep_s`` of physical time (the weathervane mode,
 3-8 rad/s, needs <= 0.1 s), the control blended linearly between the two
 nodes (``lambda_- = 1 - s``, ``lambda_+ = s`` on the interval). The
 propagated end states give ``z_k`` and, compared with the next reference
 node, the per-interval (multiple-shooting) defects.
+
+The work is done in two passes, which give the same numbers as integrating
+state and sensitivities together:
+
+1. :func:`propagate`: RK4 on the state alone, with the rates ``f`` only
+   (no Jacobians), recording the state and control of every RK4 stage.
+   These calls are sequential and each costs about the same at 100 as at
+   400 points, so they are kept as few and as cheap as possible;
+2. :func:`linearise`: ``A`` and ``B`` at every recorded stage point in one
+   vectorised call, then the same RK4 steps on the (linear) sensitivity
+   equations, which are matrix products only. With the Jacobians at the
+   stage points of the state's own RK4 steps, the sensitivities are the
+   exact derivatives of the discrete propagation.
+
+The SCvx loop needs only the first pass to judge a candidate (defects,
+merit) and the second only for a candidate it accepts.
 
 ``"euler"`` is the paper's eq. (37): ``A_k = I + T_s sigma A``,
 ``B-_k = T_s sigma B``, zero-order hold, ``S_k = T_s f``. Its defects are
@@ -36,7 +52,12 @@ import numpy as np
 
 from .problem import Dynamics
 
-DISCRETISATIONS = ("foh", "euler")
+#: Control hold inside an interval of each discretisation method.
+HOLDS = {"foh": "foh", "euler": "zoh"}
+DISCRETISATIONS = tuple(HOLDS)
+
+#: Classical RK4: stage nodes (fractions of the substep) of the four stages.
+_RK4_NODES = (0.0, 0.5, 0.5, 1.0)
 
 
 @dataclass(frozen=True)
@@ -70,10 +91,50 @@ class Discretisation:
     hold: str
 
 
+@dataclass(frozen=True)
+class Propagation:
+    """Nonlinear RK4 propagation of every interval from its node, with its stage points.
+
+    Attributes
+    ----------
+    propagated : ndarray, shape (K-1, n)
+        State at the end of each interval [SI].
+    stage_states : ndarray, shape (steps, 4, K-1, n)
+        State at each RK4 stage of each substep [SI].
+    stage_controls : ndarray, shape (steps, 4, K-1, m)
+        Control at each RK4 stage [SI].
+    time_of_flight_s : float
+        sigma [s].
+    hold : str
+        ``"foh"`` or ``"zoh"``.
+    """
+
+    propagated: np.ndarray
+    stage_states: np.ndarray
+    stage_controls: np.ndarray
+    time_of_flight_s: float
+    hold: str
+
+    @property
+    def steps(self) -> int:
+        """RK4 substeps per interval."""
+        return self.stage_states.shape[0]
+
+    @property
+    def step_tau(self) -> float:
+        """RK4 substep in normalised time."""
+        return 1.0 / self.propagated.shape[0] / self.steps
+
+
 def substeps(time_of_flight_s: float, nodes: int, max_substep_s: float) -> int:
     """RK4 substeps per interval so that each lasts at most ``max_substep_s`` [s]."""
     interval_s = time_of_flight_s / (nodes - 1)
     return max(1, math.ceil(interval_s / max_substep_s - 1e-9))
+
+
+def _fraction(step: int, stage: int, steps: int) -> float:
+    """Local fraction ``s`` in [0, 1] of the interval at an RK4 stage."""
+    return (step + _RK4_NODES[stage]) / steps
 
 
 def _blend(u: np.ndarray, hold: str, s: float) -> np.ndarray:
@@ -83,30 +144,39 @@ def _blend(u: np.ndarray, hold: str, s: float) -> np.ndarray:
     return (1.0 - s) * u[:-1] + s * u[1:]
 
 
-def _rk4(rate: Callable[[np.ndarray, float], np.ndarray], y: np.ndarray, steps: int, dt: float) -> np.ndarray:
+def _rk4(rate: Callable[[np.ndarray, int, int], np.ndarray], y: np.ndarray, steps: int, dt: float) -> np.ndarray:
     """Classical RK4 over one interval in ``steps`` equal steps of ``dt``.
 
-    ``rate(y, s)`` takes the local fraction ``s`` in [0, 1] of the interval.
+    ``rate(y, step, stage)`` is the derivative at RK4 stage ``stage`` (0-3)
+    of substep ``step``; its local time is :func:`_fraction`.
     """
     for step in range(steps):
-        s0, s_half, s1 = step / steps, (step + 0.5) / steps, (step + 1) / steps
-        k1 = rate(y, s0)
-        k2 = rate(y + 0.5 * dt * k1, s_half)
-        k3 = rate(y + 0.5 * dt * k2, s_half)
-        k4 = rate(y + dt * k3, s1)
+        k1 = rate(y, step, 0)
+        k2 = rate(y + 0.5 * dt * k1, step, 1)
+        k3 = rate(y + 0.5 * dt * k2, step, 2)
+        k4 = rate(y + dt * k3, step, 3)
         y = y + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
     return y
 
 
-def propagate_intervals(
+def _rates_of(dynamics: Dynamics) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
+    """``f(x, u)`` alone: the dynamics' ``rates`` where they offer it (no
+    Jacobians, cheaper), else the first output of ``evaluate``."""
+    rates = getattr(dynamics, "rates", None)
+    if callable(rates):
+        return rates
+    return lambda x, u: dynamics.evaluate(x, u)[0]
+
+
+def propagate(
     dynamics: Dynamics,
     x: np.ndarray,
     u: np.ndarray,
     sigma_s: float,
     hold: str = "foh",
     max_substep_s: float = 0.1,
-) -> np.ndarray:
-    """Integrate the nonlinear dynamics over every interval from its node.
+) -> Propagation:
+    """Integrate the nonlinear dynamics over every interval from its node (first pass).
 
     Parameters
     ----------
@@ -124,50 +194,78 @@ def propagate_intervals(
 
     Returns
     -------
-    ndarray, shape (K-1, n)
-        State at the end of each interval; ``x[1:] - result`` are the defects.
+    Propagation
     """
     nodes = x.shape[0]
     steps = substeps(sigma_s, nodes, max_substep_s)
-    dt = sigma_s / (nodes - 1) / steps
+    rates = _rates_of(dynamics)
+    states, controls = [], []
 
-    def rate(state: np.ndarray, s: float) -> np.ndarray:
-        return dynamics.evaluate(state, _blend(u, hold, s))[0]
+    def rate(state: np.ndarray, step: int, stage: int) -> np.ndarray:
+        control = _blend(u, hold, _fraction(step, stage, steps))
+        states.append(state)
+        controls.append(control)
+        return sigma_s * rates(state, control)
 
-    return _rk4(rate, np.array(x[:-1], dtype=float), steps, dt)
+    end = _rk4(rate, np.array(x[:-1], dtype=float), steps, 1.0 / (nodes - 1) / steps)
+    intervals = nodes - 1
+    return Propagation(
+        propagated=end,
+        stage_states=np.stack(states).reshape(steps, 4, intervals, x.shape[1]),
+        stage_controls=np.stack(controls).reshape(steps, 4, intervals, u.shape[1]),
+        time_of_flight_s=float(sigma_s),
+        hold=hold,
+    )
 
 
-def _first_order_hold(
-    dynamics: Dynamics, x: np.ndarray, u: np.ndarray, sigma_s: float, max_substep_s: float
-) -> Discretisation:
+def propagate_intervals(
+    dynamics: Dynamics,
+    x: np.ndarray,
+    u: np.ndarray,
+    sigma_s: float,
+    hold: str = "foh",
+    max_substep_s: float = 0.1,
+) -> np.ndarray:
+    """State at the end of every interval, integrated from its node.
+
+    Parameters are those of :func:`propagate`.
+
+    Returns
+    -------
+    ndarray, shape (K-1, n)
+        ``x[1:] - result`` are the defects.
+    """
+    return propagate(dynamics, x, u, sigma_s, hold, max_substep_s).propagated
+
+
+def _first_order_hold(dynamics: Dynamics, x: np.ndarray, u: np.ndarray, propagation: Propagation) -> Discretisation:
     nodes, n = x.shape
     m = u.shape[1]
-    intervals = nodes - 1
-    steps = substeps(sigma_s, nodes, max_substep_s)
-    h = 1.0 / (nodes - 1)  # interval length in tau
-    dtau = h / steps
-    # Packed integrand: column 0 the state, then P_x (n), P_- (m), P_+ (m), P_s (1).
-    width = 1 + n + 2 * m + 1
-    packed = np.zeros((intervals, n, width))
-    packed[:, :, 0] = x[:-1]
-    packed[:, :, 1 : 1 + n] = np.eye(n)
+    steps, sigma_s = propagation.steps, propagation.time_of_flight_s
+    points = steps * 4 * (nodes - 1)
+    f, A, B = dynamics.evaluate(propagation.stage_states.reshape(points, n), propagation.stage_controls.reshape(points, m))
+    f = f.reshape(steps, 4, nodes - 1, n)
+    A = A.reshape(steps, 4, nodes - 1, n, n)
+    B = B.reshape(steps, 4, nodes - 1, n, m)
+    # Sensitivities side by side: P_x (n columns), P_- (m), P_+ (m), P_s (1).
+    minus, plus = slice(n, n + m), slice(n + m, n + 2 * m)
+    sensitivities = np.zeros((nodes - 1, n, n + 2 * m + 1))
+    sensitivities[:, :, :n] = np.eye(n)
 
-    def rate(y: np.ndarray, s: float) -> np.ndarray:
-        f, A, B = dynamics.evaluate(y[:, :, 0], _blend(u, "foh", s))
-        dy = np.empty_like(y)
-        dy[:, :, 0] = sigma_s * f
-        dy[:, :, 1:] = sigma_s * (A @ y[:, :, 1:])
-        dy[:, :, 1 + n : 1 + n + m] += sigma_s * (1.0 - s) * B
-        dy[:, :, 1 + n + m : 1 + n + 2 * m] += sigma_s * s * B
-        dy[:, :, -1] += f
-        return dy
+    def rate(P: np.ndarray, step: int, stage: int) -> np.ndarray:
+        s = _fraction(step, stage, steps)
+        dP = sigma_s * (A[step, stage] @ P)
+        dP[:, :, minus] += (sigma_s * (1.0 - s)) * B[step, stage]
+        dP[:, :, plus] += (sigma_s * s) * B[step, stage]
+        dP[:, :, -1] += f[step, stage]
+        return dP
 
-    packed = _rk4(rate, packed, steps, dtau)
-    propagated = packed[:, :, 0]
-    A_d = packed[:, :, 1 : 1 + n]
-    B_minus = packed[:, :, 1 + n : 1 + n + m]
-    B_plus = packed[:, :, 1 + n + m : 1 + n + 2 * m]
-    S = packed[:, :, -1]
+    sensitivities = _rk4(rate, sensitivities, steps, propagation.step_tau)
+    propagated = propagation.propagated
+    A_d = sensitivities[:, :, :n]
+    B_minus = sensitivities[:, :, minus]
+    B_plus = sensitivities[:, :, plus]
+    S = sensitivities[:, :, -1]
     z = (
         propagated
         - np.einsum("kij,kj->ki", A_d, x[:-1])
@@ -178,16 +276,55 @@ def _first_order_hold(
     return Discretisation(A_d, B_minus, B_plus, S, z, propagated, "foh")
 
 
-def _euler(dynamics: Dynamics, x: np.ndarray, u: np.ndarray, sigma_s: float, max_substep_s: float) -> Discretisation:
+def _euler(dynamics: Dynamics, x: np.ndarray, u: np.ndarray, propagation: Propagation) -> Discretisation:
     nodes, n = x.shape
+    sigma_s = propagation.time_of_flight_s
     h = 1.0 / (nodes - 1)
     f, A, B = dynamics.evaluate(x[:-1], u[:-1])
     A_d = np.eye(n) + h * sigma_s * A
     B_minus = h * sigma_s * B
     S = h * f
     z = -h * sigma_s * (np.einsum("kij,kj->ki", A, x[:-1]) + np.einsum("kij,kj->ki", B, u[:-1]))
-    propagated = propagate_intervals(dynamics, x, u, sigma_s, "zoh", max_substep_s)
-    return Discretisation(A_d, B_minus, np.zeros_like(B_minus), S, z, propagated, "zoh")
+    return Discretisation(A_d, B_minus, np.zeros_like(B_minus), S, z, propagation.propagated, "zoh")
+
+
+def hold_of(method: str) -> str:
+    """The control hold (``"foh"`` or ``"zoh"``) a discretisation method propagates with.
+
+    Raises
+    ------
+    ValueError
+        For an unknown method.
+    """
+    if method not in HOLDS:
+        raise ValueError(f"unknown discretisation {method!r}; expected one of {DISCRETISATIONS}")
+    return HOLDS[method]
+
+
+def linearise(dynamics: Dynamics, x: np.ndarray, u: np.ndarray, propagation: Propagation, method: str = "foh") -> Discretisation:
+    """The discrete linear dynamics about a reference whose propagation is done (second pass).
+
+    Parameters
+    ----------
+    dynamics : Dynamics
+    x : ndarray, shape (K, n)
+        Reference node states [SI].
+    u : ndarray, shape (K, m)
+        Reference node controls [SI].
+    propagation : Propagation
+        :func:`propagate` of this reference, with the hold of ``method``.
+    method : {"foh", "euler"}
+        Exact first-order hold, or the paper's Euler form (37).
+
+    Returns
+    -------
+    Discretisation
+    """
+    if propagation.hold != hold_of(method):
+        raise ValueError(f"discretisation {method!r} needs a {hold_of(method)} propagation, got {propagation.hold}")
+    if method == "foh":
+        return _first_order_hold(dynamics, x, u, propagation)
+    return _euler(dynamics, x, u, propagation)
 
 
 def discretise(
@@ -198,7 +335,7 @@ def discretise(
     method: str = "foh",
     max_substep_s: float = 0.1,
 ) -> Discretisation:
-    """Linearise and discretise the dynamics about a reference trajectory.
+    """Linearise and discretise the dynamics about a reference trajectory (both passes).
 
     Parameters
     ----------
@@ -218,8 +355,5 @@ def discretise(
     -------
     Discretisation
     """
-    if method == "foh":
-        return _first_order_hold(dynamics, x, u, sigma_s, max_substep_s)
-    if method == "euler":
-        return _euler(dynamics, x, u, sigma_s, max_substep_s)
-    raise ValueError(f"unknown discretisation {method!r}; expected one of {DISCRETISATIONS}")
+    propagation = propagate(dynamics, x, u, sigma_s, hold_of(method), max_substep_s)
+    return linearise(dynamics, x, u, propagation, method)

@@ -19,7 +19,10 @@ Figure 7) and decides what to do with the candidate:
 
 Defects are the per-interval multiple-shooting defects: the nonlinear model
 integrated over each interval from its node with the iterate's controls,
-against the next node. The stopping rules are ``"changes"`` (|d m_f|,
+against the next node. A candidate is judged on that propagation alone; its
+sensitivities (the second pass of :mod:`.discretisation`, reusing the
+propagation's stage points) are computed only once it is accepted and
+another subproblem is built about it. The stopping rules are ``"changes"`` (|d m_f|,
 |d t_f| and ||nu||_1 below their tolerances after an accepted step) or the
 paper's ``"step"`` (trust-region step below Delta_tol). A solver status other
 than Solved/AlmostSolved keeps the previous iterate (and shrinks the radius).
@@ -36,7 +39,7 @@ import numpy as np
 from ..designs import ScvxAlgorithm
 from . import clarabel_assembly, cvxpy_statement
 from .constraints import LinearConstraint
-from .discretisation import Discretisation, discretise
+from .discretisation import Propagation, hold_of, linearise, propagate
 from .problem import Trajectory, TrajectoryProblem
 from .subproblem import Subproblem, SubproblemSolution, build_subproblem, model_cost, virtual_control_penalty
 
@@ -107,8 +110,18 @@ class Iteration:
         Scaled terminal cost of the reference after the iteration.
     feasible : bool
         Verdict for the reference after the iteration.
-    solver_time_s, discretisation_time_s, wall_time_s : float
-        Conic solver time, discretisation time and the whole iteration [s].
+    solver_time_s : float
+        Time inside the conic solver [s].
+    discretisation_time_s : float
+        Propagation of the candidate and linearisation of the reference [s]
+        (iteration 1 includes those of the initial guess).
+    assembly_time_s : float
+        Building the subproblem and the backend's work outside the conic
+        solver (assembly, hand-over of the data) [s].
+    assessment_time_s : float
+        Merit of the candidate, ratio test and feasibility verdict [s].
+    wall_time_s : float
+        The whole iteration [s].
     """
 
     index: int
@@ -125,6 +138,8 @@ class Iteration:
     feasible: bool
     solver_time_s: float
     discretisation_time_s: float
+    assembly_time_s: float
+    assessment_time_s: float
     wall_time_s: float
 
 
@@ -199,9 +214,9 @@ class ScvxOutcome:
         return len(self.history)
 
 
-def defects_of(trajectory: Trajectory, discretisation: Discretisation) -> np.ndarray:
+def defects_of(trajectory: Trajectory, propagation: Propagation) -> np.ndarray:
     """Per-interval defects ``x[k+1] - propagate(x[k], u[k], u[k+1])`` [SI]."""
-    return trajectory.states[1:] - discretisation.propagated
+    return trajectory.states[1:] - propagation.propagated
 
 
 def _residuals(problem: TrajectoryProblem, trajectory: Trajectory) -> dict[str, np.ndarray]:
@@ -228,7 +243,7 @@ def _residuals(problem: TrajectoryProblem, trajectory: Trajectory) -> dict[str, 
 def assess(
     problem: TrajectoryProblem,
     trajectory: Trajectory,
-    discretisation: Discretisation,
+    propagation: Propagation,
     virtual_control_norm: float,
     tolerances: Tolerances,
 ) -> Assessment:
@@ -238,8 +253,8 @@ def assess(
     ----------
     problem : TrajectoryProblem
     trajectory : Trajectory
-    discretisation : Discretisation
-        About ``trajectory`` (its propagation gives the defects).
+    propagation : Propagation
+        Of ``trajectory`` (gives the defects).
     virtual_control_norm : float
         ||nu_hat||_1 of the subproblem solution that is ``trajectory``.
     tolerances : Tolerances
@@ -247,7 +262,7 @@ def assess(
     violation = {
         name: float(max(np.max(res, initial=0.0), 0.0)) for name, res in _residuals(problem, trajectory).items()
     }
-    defects = defects_of(trajectory, discretisation)
+    defects = defects_of(trajectory, propagation)
     per_state = np.max(np.abs(defects), axis=0) / problem.defect_tolerance
     defect_ratio = float(per_state.max())
     reasons = []
@@ -272,10 +287,10 @@ def assess(
     )
 
 
-def merit(problem: TrajectoryProblem, trajectory: Trajectory, discretisation: Discretisation, algorithm: ScvxAlgorithm) -> float:
+def merit(problem: TrajectoryProblem, trajectory: Trajectory, propagation: Propagation, algorithm: ScvxAlgorithm) -> float:
     """Nonlinear penalised cost of an iterate, the counterpart of the model cost."""
     scaling = problem.scaling
-    defects_hat = scaling.scale_states(defects_of(trajectory, discretisation))
+    defects_hat = scaling.scale_states(defects_of(trajectory, propagation))
     w = np.hstack([scaling.scale_states(trajectory.states), scaling.scale_controls(trajectory.controls)])
     soft_convex = [c for c in problem.convex_constraints(trajectory.nodes) if isinstance(c, LinearConstraint) and c.soft]
     residuals = list(problem.nonconvex_residuals(trajectory).values()) + [c.residual(w) for c in soft_convex]
@@ -335,19 +350,19 @@ def solve_scvx(
     """
     solve_sub = backend or BACKENDS[algorithm.subproblem_backend]
     scaling = problem.scaling
+    hold = hold_of(algorithm.discretisation)
 
-    def discretise_about(traj: Trajectory) -> Discretisation:
-        return discretise(
-            problem.dynamics, traj.states, traj.controls, traj.time_of_flight_s, algorithm.discretisation, algorithm.max_substep_s
-        )
+    def propagate_about(traj: Trajectory) -> Propagation:
+        return propagate(problem.dynamics, traj.states, traj.controls, traj.time_of_flight_s, hold, algorithm.max_substep_s)
 
     start = time.perf_counter()
     reference = guess
-    ref_disc = discretise_about(reference)
+    ref_prop = propagate_about(reference)
+    ref_disc = None  # linearised when the next subproblem is built about it
     first_disc_time = time.perf_counter() - start
-    ref_merit = merit(problem, reference, ref_disc, algorithm)
+    ref_merit = merit(problem, reference, ref_prop, algorithm)
     ref_nu = float("inf")
-    assessment = assess(problem, reference, ref_disc, ref_nu, tolerances)
+    assessment = assess(problem, reference, ref_prop, ref_nu, tolerances)
     ratio_test = algorithm.trust_region == "ratio-test"
     radius = algorithm.initial_radius if ratio_test else None
     history: list[Iteration] = []
@@ -358,9 +373,15 @@ def solve_scvx(
 
     for index in range(1, max_iterations + 1):
         t0 = time.perf_counter()
+        disc_time = first_disc_time if index == 1 else 0.0
+        if ref_disc is None:
+            ref_disc = linearise(problem.dynamics, reference.states, reference.controls, ref_prop, algorithm.discretisation)
+            disc_time += time.perf_counter() - t0
+        t_assembly = time.perf_counter()
         sub = build_subproblem(problem, reference, ref_disc, algorithm, radius)
         sol = solve_sub(sub)
-        accepted, ratio, step, disc_time = False, float("nan"), float("nan"), first_disc_time if index == 1 else 0.0
+        assembly_time = time.perf_counter() - t_assembly - sol.solve_time_s
+        accepted, ratio, step, assessment_time = False, float("nan"), float("nan"), 0.0
         used_radius = radius if radius is not None else float("nan")
         if sol.usable:
             step = _step_size(sub, sol)
@@ -368,9 +389,10 @@ def solve_scvx(
                 Trajectory(scaling.unscale_states(sol.states), scaling.unscale_controls(sol.controls), scaling.unscale_time(sol.sigma))
             )
             t_disc = time.perf_counter()
-            cand_disc = discretise_about(candidate)
-            disc_time += time.perf_counter() - t_disc
-            cand_merit = merit(problem, candidate, cand_disc, algorithm)
+            cand_prop = propagate_about(candidate)
+            t_assessment = time.perf_counter()
+            disc_time += t_assessment - t_disc
+            cand_merit = merit(problem, candidate, cand_prop, algorithm)
             predicted = ref_merit - model_cost(sub, sol)
             actual = ref_merit - cand_merit
             ratio = actual / predicted if predicted > _NEGLIGIBLE_DECREASE else 1.0
@@ -382,9 +404,9 @@ def solve_scvx(
             if accepted:
                 terminal_change = abs(problem.terminal_cost @ (sol.states[-1] - sub.reference_states[-1]))
                 time_change = abs(candidate.time_of_flight_s - reference.time_of_flight_s)
-                reference, ref_disc, ref_merit = candidate, cand_disc, cand_merit
+                reference, ref_prop, ref_disc, ref_merit = candidate, cand_prop, None, cand_merit
                 ref_nu = float(np.abs(sol.virtual_control).sum())
-                assessment = assess(problem, reference, ref_disc, ref_nu, tolerances)
+                assessment = assess(problem, reference, ref_prop, ref_nu, tolerances)
                 if algorithm.stopping_rule == "changes":
                     converged = (
                         terminal_change < tolerances.objective
@@ -393,6 +415,7 @@ def solve_scvx(
                     )
                 else:
                     converged = step < tolerances.step
+            assessment_time = time.perf_counter() - t_assessment
         elif ratio_test:
             radius /= algorithm.shrink_factor
         if assessment.feasible:
@@ -414,6 +437,8 @@ def solve_scvx(
                 feasible=assessment.feasible,
                 solver_time_s=sol.solve_time_s,
                 discretisation_time_s=disc_time,
+                assembly_time_s=assembly_time,
+                assessment_time_s=assessment_time,
                 wall_time_s=time.perf_counter() - t0 + (first_disc_time if index == 1 else 0.0),
             )
         )
