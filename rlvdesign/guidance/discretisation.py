@@ -335,19 +335,15 @@ def discretise(
     method: str = "foh",
     max_substep_s: float = 0.1,
 ) -> Discretisation:
-    """Linearise and discretise the dynamics about a reference trajectory (both passes).
+    """Linearise and discretise the dynamics about a reference trajectory:
+    :func:`propagate` with the method's hold, then :func:`linearise`.
 
     Parameters
     ----------
-    dynamics : Dynamics
-    x : ndarray, shape (K, n)
-        Reference node states [SI].
-    u : ndarray, shape (K, m)
-        Reference node controls [SI].
+    dynamics, x, u, method
+        As for :func:`linearise`.
     sigma_s : float
         Reference time of flight [s].
-    method : {"foh", "euler"}
-        Exact first-order hold, or the paper's Euler form (37).
     max_substep_s : float
         Largest RK4 step [s] of the integration.
 
