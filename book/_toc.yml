@@ -8,6 +8,7 @@ chapters:
   - file: closed-loop
   - file: wind
   - file: monte-carlo
+  - file: own-vehicle
   - file: api/index
     sections:
       - file: api/rlvdesign
