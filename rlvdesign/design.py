@@ -232,8 +232,37 @@ def _expected(hint: Any, meta: Mapping[str, Any]) -> str:
 
 
 def load_document(path: str | Path) -> dict:
-    """Parse a TOML file, turning syntax errors into :class:`DesignError`."""
-    path = Path(path)
+    """Parse a TOML file, turning syntax errors into :class:`DesignError`.
+
+    A top-level ``base = "other.toml"`` (relative to the file's folder) makes
+    the file a set of overrides: the base document is read first and the
+    file's tables are merged into it key by key, its values replacing the
+    base's.
+    """
+    return _load_with_base(Path(path), ())
+
+
+def _load_with_base(path: Path, chain: tuple[Path, ...]) -> dict:
+    document = _parse(path)
+    base = document.pop("base", None)
+    if base is None:
+        return document
+    if not isinstance(base, str):
+        raise DesignError(path, "base", "must be the name of a design file")
+    base_path = (path.parent / base).resolve()
+    if base_path in chain or base_path == path.resolve():
+        raise DesignError(path, "base", f"{base!r} leads back to this file")
+    return _merged(_load_with_base(base_path, chain + (path.resolve(),)), document)
+
+
+def _merged(base: dict, overrides: dict) -> dict:
+    out = dict(base)
+    for key, value in overrides.items():
+        out[key] = _merged(out[key], value) if isinstance(value, dict) and isinstance(out.get(key), dict) else value
+    return out
+
+
+def _parse(path: Path) -> dict:
     try:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
