@@ -246,6 +246,12 @@ class GuidanceConstraints:
     glide_slope_deg: float = quantity(low=0.0, high=90.0, high_open=True)
     max_angle_of_attack_deg: float = quantity(low=0.0, low_open=True, high=180.0)
     max_dynamic_pressure_pa: float = quantity(low=0.0, low_open=True, high=1e7)
+    descent_corridor_time_constant_s: float = quantity(
+        low=0.0, high=1e4, default=0.0, doc="tau of the descent corridor -v_up <= v_floor + h / tau (0: no corridor)"
+    )
+    descent_corridor_floor_m_s: float = quantity(
+        low=0.0, high=1e4, default=10.0, doc="v_floor of the descent corridor: largest descent rate at the pad"
+    )
 
     def validate(self, check: Check) -> None:
         check(
@@ -371,6 +377,12 @@ class GuidanceSettings:
         default="spherical",
         doc="guidance-model aerodynamics: the paper's (22)-(23), the body table, or the table and fins at zero deflection",
     )
+    homotopy_weights: tuple[float, ...] = quantity(
+        low=0.0,
+        high=1.0,
+        default=(),
+        doc="first call with a table model: blend weights from the spherical model, solved in turn (empty: no homotopy)",
+    )
     aerodynamic_table_interpolation: str = quantity(
         choices=("bilinear", "bicubic-spline"),
         default="bilinear",
@@ -425,6 +437,9 @@ class Rates:
     control_hz: float = quantity(low=1.0, high=10000.0)
     guidance_hz: float = quantity(low=0.0, low_open=True, high=100.0)
     max_flight_time_s: float = quantity(low=1.0, high=1e5)
+    last_guidance_time_to_go_s: float = quantity(
+        low=0.0, high=1e4, default=0.0, doc="no guidance call once the reference's time to go is below this (0: call to the end)"
+    )
 
 
 @dataclass(frozen=True)
@@ -502,6 +517,12 @@ class Runtime:
     """Discrete PID of the closed-loop simulator."""
 
     tracking_time_ratio: float = quantity(low=0.0, low_open=True, high=100.0, doc="anti-windup Tt over sqrt(Ti Td) (Ti when Td = 0)")
+    vertical_speed_gain_1_s: float = quantity(
+        low=0.0, high=100.0, default=0.0, doc="thrust correction per unit mass and vertical-speed error of the reference"
+    )
+    altitude_gain_1_s2: float = quantity(
+        low=0.0, high=100.0, default=0.0, doc="thrust correction per unit mass and altitude error of the reference"
+    )
 
 
 @dataclass(frozen=True)
@@ -624,6 +645,7 @@ SCHEMAS: Mapping[str, str] = {
     "aero/method": "rlvdesign.vehicle.aero_table:AeroMethod",
     "wind/synthetic-midlatitude": "rlvdesign.environment.synthetic_wind:SyntheticWindShape",
     "simulation": "rlvdesign.sim.settings:SimulationSettings",
+    "paper/results": "rlvdesign.campaigns.published_results:PublishedResults",
 }
 
 
@@ -679,6 +701,8 @@ def schema_for(path: str | Path) -> type:
     path = Path(path)
     if path.parent.name == "scenarios":
         return Scenario
+    if path.parent.name == "guidance":
+        return GuidanceSettings
     for name in (f"{path.parent.name}/{path.stem}", path.stem):
         if name in SCHEMAS:
             module, _, cls = SCHEMAS[name].partition(":")
@@ -686,7 +710,7 @@ def schema_for(path: str | Path) -> type:
     raise KeyError(
         f"{path}: not a known design file; expected one of "
         + ", ".join(f"{k}.toml" for k in SCHEMAS)
-        + " or scenarios/*.toml"
+        + ", scenarios/*.toml or guidance/*.toml"
     )
 
 

@@ -21,6 +21,7 @@ from typing import Callable
 import numpy as np
 
 from ..designs import GuidanceSettings
+from .homotopy import BlendedDynamics
 from .initial_guess import straight_line, time_shifted
 from .landing import MASS, Atmosphere, BoundaryConditions, LandingProblem
 from .point_mass import N_POINT_MASS, PointMassProblem, lift
@@ -47,6 +48,10 @@ class Guidance:
     backend : callable, optional
         Subproblem solver replacing the design file's choice (tests inject
         failures through it).
+    homotopy_start : Dynamics, optional
+        The model a first call starts from when ``homotopy_weights`` is set
+        (the paper's spherical model): solved first, then blended into
+        ``dynamics`` (:mod:`.homotopy`).
     """
 
     def __init__(
@@ -58,8 +63,10 @@ class Guidance:
         target_position_m,
         target_velocity_m_s,
         backend: Callable[[Subproblem], SubproblemSolution] | None = None,
+        homotopy_start: Dynamics | None = None,
     ):
         self.dynamics = dynamics
+        self.homotopy_start = homotopy_start
         self.atmosphere = atmosphere
         self.settings = settings
         self.dry_mass_kg = float(dry_mass_kg)
@@ -70,15 +77,16 @@ class Guidance:
         self.calls = 0
         self.failures = 0
 
-    def problem(self, state: np.ndarray, attitude_fixed: bool) -> LandingProblem:
-        """The landing problem from ``state`` to the target."""
+    def problem(self, state: np.ndarray, attitude_fixed: bool, dynamics: Dynamics | None = None) -> LandingProblem:
+        """The landing problem from ``state`` to the target (with the guidance model, or ``dynamics``)."""
         boundary = BoundaryConditions(
             state=np.asarray(state, dtype=float),
             attitude_fixed=attitude_fixed,
             target_position_m=self.target_position_m,
             target_velocity_m_s=self.target_velocity_m_s,
         )
-        return LandingProblem(self.dynamics, self.atmosphere, self.settings, self.dry_mass_kg, boundary)
+        model = self.dynamics if dynamics is None else dynamics
+        return LandingProblem(model, self.atmosphere, self.settings, self.dry_mass_kg, boundary)
 
     def tolerances(self, problem: LandingProblem) -> Tolerances:
         """Stopping and feasibility tolerances in the engine's units."""
@@ -134,14 +142,14 @@ class Guidance:
         """
         start = time.perf_counter()
         problem = self.problem(state, attitude_fixed)
-        if previous is None:
+        if previous is None and self.homotopy_start is not None and self.settings.homotopy_weights:
+            guess, initialisation = self._homotopy(state, attitude_fixed)
+        elif previous is None:
             guess, initialisation = self.first_guess(problem)
         else:
             guess = time_shifted(previous.times_s, previous.states, previous.controls, time_s, problem.initial_state, self.settings.nodes)
             initialisation = "time-shifted"
-        outcome = solve_scvx(
-            problem, guess, self.settings.scvx, self.settings.max_iterations, self.tolerances(problem), self.backend
-        )
+        outcome = self._scvx(problem, guess)
         trajectory = outcome.trajectory
         reason = outcome.reason
         if not outcome.feasible:
@@ -160,6 +168,29 @@ class Guidance:
             initialisation=initialisation,
             wall_time_s=time.perf_counter() - start,
         )
+
+    def _scvx(self, problem: LandingProblem, guess: Trajectory):
+        return solve_scvx(problem, guess, self.settings.scvx, self.settings.max_iterations, self.tolerances(problem), self.backend)
+
+    def _homotopy(self, state: np.ndarray, attitude_fixed: bool) -> tuple[Trajectory, str]:
+        """The first guess of ``homotopy_start``, carried through the blends below weight 1.
+
+        Each step starts from the last feasible solution; a step that is not
+        feasible ends the chain, and the final solve (weight 1) starts from
+        what was reached. Returns the guess and how it was made.
+        """
+        guess, label = self.first_guess(self.problem(state, attitude_fixed, self.homotopy_start))
+        steps = [0.0] + [w for w in self.settings.homotopy_weights if w < 1.0]
+        reached = []
+        for weight in steps:
+            model = BlendedDynamics(self.homotopy_start, self.dynamics, weight)
+            outcome = self._scvx(self.problem(state, attitude_fixed, model), guess)
+            if not outcome.feasible:
+                reached.append(f"w = {weight:g} not feasible")
+                break
+            guess = outcome.trajectory
+            reached.append(f"w = {weight:g} in {outcome.iterations} iterations")
+        return guess, f"{label}, homotopy from the spherical model ({'; '.join(reached)})"
 
     def update(self, time_s: float, state: np.ndarray) -> GuidanceResult:
         """Closed-loop call: never raises; falls back to the last valid reference.

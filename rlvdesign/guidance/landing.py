@@ -257,7 +257,24 @@ class LandingProblem:
 
         gimbal = thrust_cone("gimbal (30)", N_STATES, every, limits.max_gimbal_deg)
         bound = thrust_bound(N_STATES, every, limits.thrust_max_n / sc.control[0])
-        return [mass, glide, tilt, rate, gimbal, bound]
+        out = [mass, glide, tilt, rate, gimbal, bound]
+        if limits.descent_corridor_time_constant_s > 0.0:
+            out.append(self.descent_corridor(nodes))
+        return out
+
+    def descent_corridor(self, nodes: int) -> LinearConstraint:
+        """Descent rate bounded by the altitude, ``-v_up <= v_floor + h / tau``, scaled.
+
+        Keeps the landing burn a burn rather than a last-interval impulse: the
+        back-pressure mass flow (4) makes time at low altitude expensive, so
+        without it the fuel optimum falls to the last node and stops there.
+        """
+        limits = self.settings.constraints
+        sc = self.scaling
+        g = np.zeros(N_W)
+        g[4] = -1.0
+        g[1] = -sc.state[1] / (limits.descent_corridor_time_constant_s * sc.state[4])
+        return constant_rows("descent corridor", self.free_nodes(nodes, slice(1, 7)), g, limits.descent_corridor_floor_m_s / sc.state[4])
 
     # -- linearised constraints --------------------------------------------
 

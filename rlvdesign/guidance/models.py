@@ -86,6 +86,7 @@ def guidance_for(
         settings = dataclasses.replace(
             settings, constraints=dataclasses.replace(limits, thrust_max_n=limits.thrust_max_n * dispersion.thrust)
         )
+    homotopy = settings.aerodynamics != "spherical" and bool(settings.homotopy_weights)
     return Guidance(
         GuidanceDynamics(models, settings.aerodynamics),
         models.atmosphere,
@@ -94,6 +95,7 @@ def guidance_for(
         scenario.target.position_m,
         scenario.target.velocity_m_s,
         backend=backend,
+        homotopy_start=GuidanceDynamics(models, "spherical") if homotopy else None,
     )
 
 
