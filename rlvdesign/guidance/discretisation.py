@@ -26,8 +26,10 @@ state and sensitivities together:
 
 1. :func:`propagate`: RK4 on the state alone, with the rates ``f`` only
    (no Jacobians), recording the state and control of every RK4 stage.
-   These calls are sequential and each costs about the same at 100 as at
-   400 points, so they are kept as few and as cheap as possible;
+   These evaluations are sequential, and at K ~ 100 points their cost is
+   mostly per call, not per point (measured for the guidance model: the
+   Jacobians take about 1 ms at 99 points and 14 ms at 5148), so the
+   sequential pass uses the cheaper rates;
 2. :func:`linearise`: ``A`` and ``B`` at every recorded stage point in one
    vectorised call, then the same RK4 steps on the (linear) sensitivity
    equations, which are matrix products only. With the Jacobians at the
@@ -35,7 +37,7 @@ state and sensitivities together:
    exact derivatives of the discrete propagation.
 
 The SCvx loop needs only the first pass to judge a candidate (defects,
-merit) and the second only for a candidate it accepts.
+merit), and the second only for a reference it builds a subproblem about.
 
 ``"euler"`` is the paper's eq. (37): ``A_k = I + T_s sigma A``,
 ``B-_k = T_s sigma B``, zero-order hold, ``S_k = T_s f``. Its defects are
