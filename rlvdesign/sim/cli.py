@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Sequence
 
 from ..design import DesignError
-from ..designs import load_control, load_scenario
+from ..designs import load_control, load_guidance, load_scenario
 from .plots import save_figures
 from .simulator import FlightDesigns, simulate
 
@@ -32,6 +32,9 @@ def build_parser(parser: argparse.ArgumentParser | None = None) -> argparse.Argu
     parser.add_argument("--scenario", required=True, metavar="FILE", help="scenario design file")
     parser.add_argument(
         "--actuation", required=True, choices=tuple(load_control().actuation), help="actuation configuration"
+    )
+    parser.add_argument(
+        "--guidance", metavar="FILE", help="guidance design file (default: designs/guidance.toml; e.g. designs/guidance/table-fins.toml)"
     )
     parser.add_argument("--guidance-rate", type=float, metavar="HZ", help="guidance rate f_gui (default: control.toml)")
     parser.add_argument("--out", metavar="DIR", help="write the time series, the summary and the plots into DIR")
@@ -47,7 +50,7 @@ def simulate_main(argv: Sequence[str] | None = None) -> int:
         return 2
     try:
         scenario = load_scenario(args.scenario)
-        designs = FlightDesigns()
+        designs = FlightDesigns() if args.guidance is None else FlightDesigns(guidance=load_guidance(args.guidance))
     except DesignError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

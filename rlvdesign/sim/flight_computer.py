@@ -5,7 +5,10 @@ perfect navigation (the software reads the true state, as in the paper):
 
 1. :class:`~.guidance_schedule.GuidanceSchedule` re-solves the guidance when a
    call is due and returns the reference to fly;
-2. the reference is interpolated at the tick: T_ref, theta_ref, psi_ref;
+2. the reference is interpolated at the tick: T_ref, theta_ref, psi_ref; the
+   thrust command adds a vertical-channel correction from the reference's
+   altitude and vertical speed (``[runtime]`` gains of control.toml, 0: the
+   paper's open vertical channel);
 3. sensed air data (air-relative velocity in body axes with the wind,
    flow angles of eq. (9), dynamic pressure, Mach) and the mass properties at
    the current mass give the effectiveness levels (50) and (51);
@@ -31,6 +34,9 @@ from .guidance_schedule import GuidanceSchedule, ReferenceTrack
 from .loop import INERTIAL_AXES
 from .recorder import Channel, vector_channels
 from .state import ALTITUDE, MASS, QUATERNION, VELOCITY
+
+#: Smallest cos(tilt) of the vertical correction: no more than twice the vertical need.
+_MIN_COS_TILT = 0.5
 
 #: Telemetry recorded at every tick, in the order of :meth:`FlightComputer.tick`'s row.
 TELEMETRY_CHANNELS = (
@@ -74,12 +80,25 @@ class FlightComputer:
         ``density(h)`` and ``speed_of_sound(h)`` (the flight's, possibly dispersed).
     mass_properties
         ``cg_station(m)`` and ``inertia(m)``.
+    vertical_gains : tuple of 2 floats, optional
+        ``(k_v [1/s], k_h [1/s^2])`` of the thrust correction
+        ``m (k_v (v_up,ref - v_up) + k_h (h_ref - h)) / cos(tilt)`` [N].
     """
 
     telemetry_channels = TELEMETRY_CHANNELS
 
-    def __init__(self, schedule: GuidanceSchedule, autopilot: Autopilot, actuation: Actuation, vehicle: Vehicle, atmosphere, mass_properties):
+    def __init__(
+        self,
+        schedule: GuidanceSchedule,
+        autopilot: Autopilot,
+        actuation: Actuation,
+        vehicle: Vehicle,
+        atmosphere,
+        mass_properties,
+        vertical_gains: tuple[float, float] = (0.0, 0.0),
+    ):
         self.schedule = schedule
+        self.vertical_gains = vertical_gains
         self.autopilot = autopilot
         self.actuation = actuation
         self.vehicle = vehicle
@@ -106,8 +125,8 @@ class FlightComputer:
             Row of :data:`TELEMETRY_CHANNELS`.
         """
         reference = self.schedule.update(time_s, state).at(time_s)
-        thrust_ref = float(reference[ReferenceTrack.THRUST])
         dcm = np.array(dcm_body_from_inertial(tuple(state[QUATERNION].tolist())))
+        thrust_ref = self.thrust_command(reference, state, dcm)
         phi, theta, psi = euler_from_dcm(dcm)
         altitude = float(state[ALTITUDE])
         v_air_body = dcm @ (state[VELOCITY] - wind_m_s)
@@ -136,3 +155,12 @@ class FlightComputer:
             ]
         )
         return output.plant_inputs, telemetry
+
+    def thrust_command(self, reference: np.ndarray, state: np.ndarray, dcm: np.ndarray) -> float:
+        """T_ref plus the vertical-channel correction, within [0, T_max] [N]."""
+        k_v, k_h = self.vertical_gains
+        error = k_v * (reference[ReferenceTrack.VELOCITY][0] - state[VELOCITY][0])
+        error += k_h * (reference[ReferenceTrack.POSITION][0] - state[ALTITUDE])
+        cos_tilt = max(float(dcm[0, 0]), _MIN_COS_TILT)
+        thrust = float(reference[ReferenceTrack.THRUST]) + float(state[MASS]) * error / cos_tilt
+        return min(max(thrust, 0.0), self.vehicle.engine.thrust_max_n)

@@ -136,13 +136,18 @@ class GuidanceSchedule:
         ``update(t, x)``: never raises, returns the reference to fly.
     period_s : float
         1 / f_gui [s].
+    last_call_time_to_go_s : float, optional
+        No call is made once the reference flown has less time to go than
+        this [s]: the terminal seconds are flown on the last reference rather
+        than re-solved over a horizon of a few nodes' worth of seconds.
     """
 
-    def __init__(self, guidance: ClosedLoopGuidance, period_s: float):
+    def __init__(self, guidance: ClosedLoopGuidance, period_s: float, last_call_time_to_go_s: float = 0.0):
         if not (math.isfinite(period_s) and period_s > 0.0):
             raise ValueError(f"period_s must be positive and finite, got {period_s!r}")
         self.guidance = guidance
         self.period_s = float(period_s)
+        self.last_call_time_to_go_s = float(last_call_time_to_go_s)
         self.calls: list[GuidanceCall] = []
         self.solution: GuidanceSolution | None = None
         self.track: ReferenceTrack | None = None
@@ -154,9 +159,12 @@ class GuidanceSchedule:
         return sum(call.failed for call in self.calls)
 
     def due(self, time_s: float) -> bool:
-        """Whether a call is due at ``time_s`` (the first tick, then every period)."""
+        """Whether a call is due at ``time_s`` (the first tick, then every period
+        until the terminal time to go)."""
         if not self.calls:
             return True
+        if self.solution.final_time_s - time_s < self.last_call_time_to_go_s:
+            return False
         return time_s >= self.calls[0].time_s + len(self.calls) * self.period_s - 1e-9
 
     def update(self, time_s: float, state: np.ndarray) -> ReferenceTrack:

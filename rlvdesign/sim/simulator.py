@@ -141,7 +141,7 @@ def simulate(
     timing = LoopTiming(control.rates.control_hz, control.rates.max_flight_time_s, designs.simulation.integration.max_substep_s)
 
     guidance = guidance_for(vehicle, scenario, designs.guidance, guidance_dispersion, guidance_backend)
-    schedule = GuidanceSchedule(guidance, 1.0 / rate_hz)
+    schedule = GuidanceSchedule(guidance, 1.0 / rate_hz, control.rates.last_guidance_time_to_go_s)
     x0 = initial_state(scenario)
     schedule.update(0.0, x0)
     start_reference = schedule.solution.reference(0.0)
@@ -162,7 +162,16 @@ def simulate(
     )
     initial_thrust = min(max(start_reference.thrust_n, 0.0), vehicle.engine.thrust_max_n)  # solver round-off
     actuators = Actuation(vehicle, timing.dt_s, configuration.fins_enabled, initial_thrust, thrust_scale)
-    computer = FlightComputer(schedule, autopilot, actuators, vehicle, models.atmosphere, models.mass_properties)
+    vertical_gains = (control.runtime.vertical_speed_gain_1_s, control.runtime.altitude_gain_1_s2)
+    computer = FlightComputer(
+        schedule,
+        autopilot,
+        actuators,
+        vehicle,
+        models.atmosphere,
+        models.mass_properties,
+        vertical_gains,
+    )
     plant = GeneratedModel("simulation", models)
 
     def plant_rate(x: np.ndarray, u: np.ndarray, wind: np.ndarray) -> np.ndarray:
