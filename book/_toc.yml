@@ -9,6 +9,7 @@ chapters:
   - file: wind
   - file: monte-carlo
   - file: own-vehicle
+  - file: results
   - file: api/index
     sections:
       - file: api/rlvdesign
