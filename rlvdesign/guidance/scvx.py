@@ -22,10 +22,11 @@ integrated over each interval from its node with the iterate's controls,
 against the next node. A candidate is judged on that propagation alone; its
 sensitivities (the second pass of :mod:`.discretisation`, reusing the
 propagation's stage points) are computed only once it is accepted and
-another subproblem is built about it. The stopping rules are ``"changes"`` (|d m_f|,
-|d t_f| and ||nu||_1 below their tolerances after an accepted step) or the
-paper's ``"step"`` (trust-region step below Delta_tol). A solver status other
-than Solved/AlmostSolved keeps the previous iterate (and shrinks the radius).
+another subproblem is built about it. The stopping rules are ``"changes"``
+(|d m_f|, |d t_f| and ||nu||_1 below their tolerances after an accepted
+step) or the paper's ``"step"`` (trust-region step below Delta_tol). A
+solver status other than Solved/AlmostSolved keeps the previous iterate (and
+shrinks the radius).
 """
 
 from __future__ import annotations
