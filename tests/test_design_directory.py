@@ -90,3 +90,10 @@ def test_the_flight_loads_the_gain_table_of_its_directory(copy):
     with pytest.raises(DesignError, match=r"tvc\.toml.*slots\[0\]\.pitch\.kp"):
         simulate(load_scenario(), "tvc", designs=FlightDesigns.from_directory(copy))
     assert np.isfinite(load_gain_table("tvc.toml").slots[0].pitch.kp)
+
+
+def test_an_unknown_configuration_is_refused_before_anything_is_written(copy):
+    shutil.rmtree(copy / "gains")
+    with pytest.raises(ValueError, match=r"unknown design configurations \['tvc\+fins'\]; control\.toml designs tvc, control-moment"):
+        regenerate(1, progress=False, stream=io.StringIO(), designs_dir=copy, configurations=("tvc", "tvc+fins"))
+    assert not (copy / "gains").exists()
