@@ -6,7 +6,7 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 export MPLBACKEND := Agg
 
-.PHONY: run test book book-check gains bench montecarlo check clean venv
+.PHONY: run run-table4 test book book-check gains bench montecarlo check clean venv
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -16,14 +16,20 @@ $(STAMP): pyproject.toml
 
 venv: $(STAMP)
 
+# The landing this vehicle model can fly: the Table 4 entry state, pad 3 km north,
+# guidance with the truth aerodynamics. `make run-table4` flies the paper's own
+# Table 4 scenario with the paper's guidance model (it tumbles: see the book).
 run: $(STAMP)
+	$(PY) -m rlvdesign simulate --scenario designs/scenarios/reachable-divert.toml --guidance designs/guidance/table-fins.toml --actuation tvc+fins --out out/reachable-divert
+
+run-table4: $(STAMP)
 	$(PY) -m rlvdesign simulate --scenario designs/scenarios/nominal.toml --actuation tvc+fins --out out/nominal
 
 test: $(STAMP)
-	$(PY) -m pytest -q -n 2
+	$(PY) -m pytest -q -n 2 --dist loadgroup
 
 check: $(STAMP)
-	$(PY) -m rlvdesign check designs/*.toml designs/scenarios/*.toml
+	$(PY) -m rlvdesign check designs/*.toml designs/scenarios/*.toml designs/guidance/*.toml designs/paper/*.toml
 
 book: $(STAMP)
 	$(VENV)/bin/jupyter-book build -W -n --keep-going book

@@ -12,6 +12,11 @@ Acceptance of the issue "Closed-loop 6-DoF simulator", each against numbers:
 * a guidance call whose solver fails mid-flight does not stop the flight;
 * on every flight: |q| = 1 to 1e-9, the mass never increases, deflections and
   deflection rates within their limits.
+
+The Table 4 scenario is not flyable by this vehicle model (NOT_FLYABLE below),
+so the landing criteria are also asserted on the reachable divert (the Table 4
+entry state with the pad 3 km north), flown with the guidance model that
+knows the truth aerodynamics (``designs/guidance/table-fins.toml``).
 """
 
 from __future__ import annotations
@@ -21,10 +26,10 @@ import functools
 import numpy as np
 import pytest
 
-from rlvdesign.designs import load_scenario, load_vehicle
+from rlvdesign.designs import load_guidance, load_scenario, load_vehicle
 from rlvdesign.guidance.scvx import BACKENDS
 from rlvdesign.guidance.subproblem import SubproblemSolution
-from rlvdesign.sim.simulator import simulate
+from rlvdesign.sim.simulator import FlightDesigns, simulate
 
 pytestmark = pytest.mark.slow
 
@@ -39,16 +44,29 @@ NOT_FLYABLE = pytest.mark.xfail(
         "the spherical-aerodynamics guidance reference flies the body ~52 deg off tail-first at "
         "Q ~ 15 kPa, where the truth model's body + passive-fin restoring moment (6.7 rad/s^2) "
         "exceeds the TVC + fin authority (~6.6 rad/s^2): every flight ends at the tilt limit "
-        "near t = 21 s; with the truth aerodynamics in the guidance model the 15 km divert is "
-        "infeasible (see the closed-loop chapter)"
+        "near t = 21 s; with the truth aerodynamics in the guidance model the 15 km divert runs "
+        "out of propellant (the homotopy reaches m_dry with 20 % of the table loads blended in)"
     ),
 )
 
 
+#: Guidance file of the flights that know the truth aerodynamics.
+TRUTH_GUIDANCE = "guidance/table-fins.toml"
+
+
 @functools.lru_cache(maxsize=None)
-def flight(scenario: str, actuation: str):
-    """One flight per (scenario, configuration), shared by the tests of this module."""
-    return simulate(load_scenario(f"scenarios/{scenario}.toml"), actuation)
+def flight(scenario: str, actuation: str, guidance: str = "guidance.toml"):
+    """One flight per (scenario, configuration, guidance file), shared by the tests of this module."""
+    designs = FlightDesigns(guidance=load_guidance(guidance))
+    return simulate(load_scenario(f"scenarios/{scenario}.toml"), actuation, designs=designs)
+
+
+def flown(scenario: str, actuation: str, guidance: str = "guidance.toml", *marks):
+    """A test parameter that names one flight; every test of that flight runs on the
+    same pytest-xdist worker (``--dist loadgroup``), so it is flown once."""
+    return pytest.param(
+        scenario, actuation, guidance, marks=(pytest.mark.xdist_group(f"{scenario}/{actuation}/{guidance}"), *marks)
+    )
 
 
 def assert_precise_soft_landing(summary, downrange_limit_m):
@@ -60,9 +78,9 @@ def assert_precise_soft_landing(summary, downrange_limit_m):
 
 
 @NOT_FLYABLE
-@pytest.mark.parametrize("actuation", ["tvc", "fins", "tvc+fins"])
-def test_nominal_landing_beats_table_5(actuation):
-    summary = flight("nominal", actuation).summary
+@pytest.mark.parametrize("scenario, actuation, guidance", [flown("nominal", a) for a in ("tvc", "fins", "tvc+fins")])
+def test_nominal_landing_beats_table_5(scenario, actuation, guidance):
+    summary = flight(scenario, actuation, guidance).summary
     assert_precise_soft_landing(summary, NOMINAL_DOWNRANGE_LIMIT_M[actuation])
     assert summary.tilt_deg < 2.0
     assert summary.angular_rate_deg_s < 2.0
@@ -70,13 +88,14 @@ def test_nominal_landing_beats_table_5(actuation):
 
 
 @NOT_FLYABLE
-@pytest.mark.parametrize("case", ["wind-case-1", "wind-case-2", "wind-case-3"])
-def test_wind_cases_beat_table_6(case):
-    summary = flight(case, "tvc+fins").summary
+@pytest.mark.parametrize("scenario, actuation, guidance", [flown(f"wind-case-{i}", "tvc+fins") for i in (1, 2, 3)])
+def test_wind_cases_beat_table_6(scenario, actuation, guidance):
+    summary = flight(scenario, actuation, guidance).summary
     assert_precise_soft_landing(summary, WIND_DOWNRANGE_LIMIT_M)
 
 
 @NOT_FLYABLE
+@pytest.mark.xdist_group("wind-case-1/tvc+fins/guidance.toml")
 def test_the_wind_reaches_the_vehicle_in_the_gust_band():
     ds = flight("wind-case-1", "tvc+fins").timeseries
     altitude = ds["position_up"].values
@@ -84,6 +103,68 @@ def test_the_wind_reaches_the_vehicle_in_the_gust_band():
     assert band.any(), "the flight never reached the gust band"
     assert np.all(ds["wind_east"].values[band] > 10.0) and np.all(ds["wind_north"].values[band] > 10.0)
     assert np.all(ds["wind_east"].values[altitude > 7000.0] == 0.0)
+
+
+REACHABLE_LIMIT_M = {"tvc": 20.0, "tvc+fins": 20.0}
+
+
+@pytest.mark.parametrize("scenario, actuation, guidance", [flown("reachable-divert", a, TRUTH_GUIDANCE) for a in ("tvc", "tvc+fins")])
+def test_reachable_divert_lands_precisely_and_softly(scenario, actuation, guidance):
+    """The criteria of Table 5's acceptance on the reachable divert, with the truth-aerodynamics guidance."""
+    summary = flight(scenario, actuation, guidance).summary
+    assert_precise_soft_landing(summary, REACHABLE_LIMIT_M[actuation])
+    assert summary.tilt_deg < 5.0
+    assert summary.guidance_calls >= 10
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason=(
+        "body rate at touchdown 4.5 deg/s (tvc, tilt 0.2 deg) and 8.7 deg/s (tvc+fins, tilt 3.2 deg): the "
+        "last reference still corrects the lateral position at T ~ 45 kN, where the gimbal saturates"
+    ),
+)
+@pytest.mark.parametrize("scenario, actuation, guidance", [flown("reachable-divert", a, TRUTH_GUIDANCE) for a in ("tvc", "tvc+fins")])
+def test_reachable_divert_touches_down_upright_and_still(scenario, actuation, guidance):
+    summary = flight(scenario, actuation, guidance).summary
+    assert summary.tilt_deg < 2.0
+    assert summary.angular_rate_deg_s < 2.0
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason=(
+        "fins primary at every thrust: the boost tracks the reference poorly, the re-planned references "
+        "hover near 1.5 km at 50-75 deg off tail-first and the vehicle tumbles at t = 92 s"
+    ),
+)
+@pytest.mark.xdist_group(f"reachable-divert/fins/{TRUTH_GUIDANCE}")
+def test_reachable_divert_with_fins_only_lands():
+    summary = flight("reachable-divert", "fins", TRUTH_GUIDANCE).summary
+    assert_precise_soft_landing(summary, 50.0)
+
+
+GUST_NOT_REJECTED = pytest.mark.xfail(
+    strict=True,
+    reason=(
+        "case 2 touches down 7 m off at 6.6 m/s (1.6 m/s above the target), case 3 at 16 m/s, 24 deg tilt: "
+        "after the 25-30 m/s gusts the re-planned references ask for 15-25 deg pitch and yaw in the last "
+        "100 m, which the yaw loop does not follow"
+    ),
+)
+
+
+@pytest.mark.parametrize(
+    "scenario, actuation, guidance",
+    [
+        flown("reachable-wind-case-1", "tvc+fins", TRUTH_GUIDANCE),
+        flown("reachable-wind-case-2", "tvc+fins", TRUTH_GUIDANCE, GUST_NOT_REJECTED),
+        flown("reachable-wind-case-3", "tvc+fins", TRUTH_GUIDANCE, GUST_NOT_REJECTED),
+    ],
+)
+def test_reachable_divert_rejects_the_table_6_gusts(scenario, actuation, guidance):
+    summary = flight(scenario, actuation, guidance).summary
+    assert_precise_soft_landing(summary, WIND_DOWNRANGE_LIMIT_M)
 
 
 class FailOneCall:
@@ -125,12 +206,17 @@ def test_a_failed_guidance_call_mid_flight_is_flown_through_and_counted():
     assert not stale[time < 10.0].any()
 
 
-FLIGHTS = [("nominal", a) for a in ("tvc", "fins", "tvc+fins")] + [(c, "tvc+fins") for c in ("wind-case-1", "wind-case-2", "wind-case-3")]
+FLIGHTS = (
+    [flown("nominal", a) for a in ("tvc", "fins", "tvc+fins")]
+    + [flown(f"wind-case-{i}", "tvc+fins") for i in (1, 2, 3)]
+    + [flown("reachable-divert", a, TRUTH_GUIDANCE) for a in ("tvc", "fins", "tvc+fins")]
+    + [flown(f"reachable-wind-case-{i}", "tvc+fins", TRUTH_GUIDANCE) for i in (1, 2, 3)]
+)
 
 
-@pytest.mark.parametrize("scenario, actuation", FLIGHTS)
-def test_physical_invariants_hold_on_every_flight(scenario, actuation):
-    ds = flight(scenario, actuation).timeseries
+@pytest.mark.parametrize("scenario, actuation, guidance", FLIGHTS)
+def test_physical_invariants_hold_on_every_flight(scenario, actuation, guidance):
+    ds = flight(scenario, actuation, guidance).timeseries
     q = np.column_stack([ds[c].values for c in ("q1", "q2", "q3", "q4")])
     assert np.max(np.abs(np.linalg.norm(q, axis=1) - 1.0)) < 1e-9
     assert np.all(np.diff(ds["mass"].values) <= 0.0)

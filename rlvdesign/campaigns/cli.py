@@ -55,6 +55,7 @@ def build_parser(parser: argparse.ArgumentParser | None = None) -> argparse.Argu
     parser.add_argument("--seed", type=int, required=True, metavar="S", help="root seed of the campaign, in [0, 2^31)")
     parser.add_argument("--actuation", default="tvc+fins", choices=tuple(load_control().actuation), help="actuation configuration (default tvc+fins)")
     parser.add_argument("--scenario", default="scenarios/nominal.toml", metavar="FILE", help="scenario design file (default the nominal one)")
+    parser.add_argument("--guidance", default="guidance.toml", metavar="FILE", help="guidance design file (e.g. guidance/table-fins.toml)")
     parser.add_argument("--dispersions", default="dispersions.toml", metavar="FILE", help="dispersion design file")
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1, metavar="N", help="local worker processes (default: one per core)")
     cluster = parser.add_mutually_exclusive_group()
@@ -90,7 +91,7 @@ def montecarlo_main(argv: Sequence[str] | None = None) -> int:
         print(f"error: {problem}", file=sys.stderr)
         return 2
     try:
-        files = CampaignFiles.resolve(scenario=args.scenario, dispersions=args.dispersions)
+        files = CampaignFiles.resolve(scenario=args.scenario, dispersions=args.dispersions, guidance=args.guidance)
         files.load()
     except DesignError as exc:
         print(f"error: {exc}", file=sys.stderr)

@@ -1,0 +1,89 @@
+"""Flights kept on disk, keyed by everything that decides them.
+
+Several book chapters show the same flights (the closed-loop chapter, the wind
+chapter and the results chapter fly the paper's cases); a flight takes tens of
+seconds. :func:`cached_flight` flies a case once and returns the stored
+:class:`~.result.FlightResult` afterwards, as long as nothing that decides it
+changed: the key hashes the scenario and guidance documents (their ``base``
+files resolved), every other design file under ``designs/`` (vehicle,
+control, environment, simulation, aerodynamic table, gain tables), the
+actuation, the guidance rate and the source of the ``rlvdesign`` package
+itself. A stale entry is simply never read again.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import pickle
+from pathlib import Path
+
+from ..design import DESIGNS_DIR, load_document
+from ..designs import design_path, load_guidance, load_scenario
+from .result import FlightResult
+from .simulator import FlightDesigns, simulate
+
+_PACKAGE_DIR = Path(__file__).resolve().parents[1]
+
+
+def flight_key(scenario: str | Path, actuation: str, guidance: str | Path = "guidance.toml", guidance_rate_hz: float | None = None) -> str:
+    """SHA-256 of everything that decides the flight (module docstring).
+
+    Parameters
+    ----------
+    scenario, guidance : str or Path
+        Design files (relative to ``designs/`` unless they exist as given).
+    actuation : str
+        Configuration of ``control.toml``.
+    guidance_rate_hz : float, optional
+        f_gui [Hz]; None for the control file's.
+    """
+    digest = hashlib.sha256()
+    for document in (load_document(design_path(scenario)), load_document(design_path(guidance))):
+        digest.update(json.dumps(document, sort_keys=True).encode())
+    digest.update(json.dumps([actuation, guidance_rate_hz]).encode())
+    for root in (DESIGNS_DIR, _PACKAGE_DIR):
+        for path in sorted(p for p in root.rglob("*") if p.is_file() and p.suffix in {".toml", ".csv", ".py"}):
+            digest.update(str(path.relative_to(root)).encode())
+            digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
+def cached_flight(
+    scenario: str | Path,
+    actuation: str,
+    cache_dir: str | Path,
+    guidance: str | Path = "guidance.toml",
+    guidance_rate_hz: float | None = None,
+) -> FlightResult:
+    """The flight of ``scenario`` with ``actuation``, flown once per key into ``cache_dir``.
+
+    Parameters
+    ----------
+    scenario : str or Path
+        Scenario design file.
+    actuation : str
+        Configuration of ``control.toml``.
+    cache_dir : str or Path
+        Folder of the stored flights (created when missing).
+    guidance : str or Path, optional
+        Guidance design file (default ``designs/guidance.toml``).
+    guidance_rate_hz : float, optional
+        f_gui [Hz]; default the control file's.
+
+    Returns
+    -------
+    FlightResult
+    """
+    entry = Path(cache_dir) / f"{flight_key(scenario, actuation, guidance, guidance_rate_hz)}.pickle"
+    if entry.exists():
+        with entry.open("rb") as stream:
+            return pickle.load(stream)
+    designs = FlightDesigns(guidance=load_guidance(guidance))
+    result = simulate(load_scenario(scenario), actuation, guidance_rate_hz=guidance_rate_hz, designs=designs)
+    entry.parent.mkdir(parents=True, exist_ok=True)
+    partial = entry.with_suffix(".partial")
+    with partial.open("wb") as stream:
+        pickle.dump(result, stream)
+    partial.replace(entry)
+    return result
