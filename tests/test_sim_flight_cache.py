@@ -47,3 +47,10 @@ def test_an_edited_scenario_is_a_new_key(tmp_path):
     assert flight_cache.flight_key(scenario, "tvc") == before
     scenario.write_text(scenario.read_text().replace("mass_kg = 14000.0", "mass_kg = 13900.0"))
     assert flight_cache.flight_key(scenario, "tvc") != before
+
+
+def test_several_flights_come_back_by_label_in_order(tmp_path, flights):
+    cases = {"b": ("scenarios/nominal.toml", "fins", "guidance.toml"), "a": ("scenarios/nominal.toml", "tvc", "guidance.toml")}
+    results = flight_cache.cached_flights(cases, tmp_path)
+    assert list(results) == ["b", "a"]
+    assert [r["actuation"] for r in results.values()] == ["fins", "tvc"]

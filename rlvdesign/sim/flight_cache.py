@@ -15,7 +15,10 @@ from __future__ import annotations
 
 import hashlib
 import json
+import multiprocessing
 import pickle
+from collections.abc import Mapping
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from ..design import DESIGNS_DIR, load_document
@@ -87,3 +90,32 @@ def cached_flight(
         pickle.dump(result, stream)
     partial.replace(entry)
     return result
+
+
+def cached_flights(
+    cases: Mapping[str, tuple[str, str, str]],
+    cache_dir: str | Path,
+    workers: int = 1,
+) -> dict[str, FlightResult]:
+    """Several cached flights, the missing ones flown on ``workers`` local processes.
+
+    Parameters
+    ----------
+    cases : mapping
+        Label -> (scenario file, actuation, guidance file).
+    cache_dir : str or Path
+        Folder of the stored flights.
+    workers : int, optional
+        Processes flying the flights not yet stored (1: in this process).
+
+    Returns
+    -------
+    dict
+        Label -> FlightResult, in the order of ``cases``.
+    """
+    jobs = {label: (scenario, actuation, cache_dir, guidance) for label, (scenario, actuation, guidance) in cases.items()}
+    if workers <= 1:
+        return {label: cached_flight(*job) for label, job in jobs.items()}
+    with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+        futures = {label: pool.submit(cached_flight, *job) for label, job in jobs.items()}
+        return {label: future.result() for label, future in futures.items()}
