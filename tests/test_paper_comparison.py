@@ -16,6 +16,7 @@ from rlvdesign.campaigns.paper_comparison import (
     GUIDANCE_FAILURES_ROW,
     category_comparison,
     flight_comparison,
+    fly_published,
     guidance_failed_cases,
 )
 from rlvdesign.campaigns.published_results import (
@@ -25,6 +26,7 @@ from rlvdesign.campaigns.published_results import (
 )
 from rlvdesign.design import DESIGNS_DIR, DesignError, load
 from rlvdesign.designs import load_control, load_scenario
+from rlvdesign.sim import flight_cache
 from rlvdesign.sim.result import FlightSummary
 
 RESULTS_PATH = DESIGNS_DIR / PUBLISHED_RESULTS_FILE
@@ -172,3 +174,35 @@ def test_guidance_failures_need_the_column_and_a_failure_category():
     assert frame["ours [cases]"].tolist() == [0, 0, 0, 0, 2]
     with pytest.raises(ValueError, match="no cases"):
         category_comparison(load_published_results().monte_carlo, errors_only.iloc[:0])
+
+
+@pytest.fixture
+def flown(monkeypatch):
+    """The simulator of the flight cache replaced by a recorder of the flights it is asked for."""
+    flights = []
+
+    def fake_simulate(scenario, actuation, guidance_rate_hz=None, designs=None):
+        flights.append((scenario.name, actuation, designs.guidance.aerodynamics))
+        return (scenario.name, actuation, len(flights))
+
+    monkeypatch.setattr(flight_cache, "simulate", fake_simulate)
+    return flights
+
+
+def test_published_columns_are_flown_once_through_the_cache(tmp_path, flown):
+    table = load_published_results().table_5
+    first = fly_published(table, tmp_path)
+    assert list(first) == ["TVC-Only", "Fins-Only", "TVC and Fins"]
+    assert flown == [("nominal", "tvc", "spherical"), ("nominal", "fins", "spherical"), ("nominal", "tvc+fins", "spherical")]
+    assert fly_published(table, tmp_path) == first
+    assert len(flown) == 3
+
+
+def test_published_columns_from_another_start_with_another_guidance(tmp_path, flown):
+    table = load_published_results().table_6
+    moved = {"Case 2": "scenarios/reachable-wind-case-2.toml"}
+    flights = fly_published(table, tmp_path, guidance="guidance/table-fins.toml", scenarios=moved)
+    assert [scenario for scenario, _, _ in flights.values()] == ["wind-case-1", "reachable-wind-case-2", "wind-case-3"]
+    assert {aerodynamics for _, _, aerodynamics in flown} == {"table+fins"}
+    with pytest.raises(KeyError, match="Case 4"):
+        fly_published(table, tmp_path, scenarios={"Case 4": "scenarios/reachable-divert.toml"})

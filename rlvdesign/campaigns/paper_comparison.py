@@ -15,18 +15,22 @@ inputs):
   the difference in percentage points.
 
 :func:`fly_published` flies the columns of a published table (each names its
-scenario file and actuation configuration) for :func:`flight_comparison`.
+scenario file and actuation configuration) for :func:`flight_comparison`,
+through the flight cache (:mod:`rlvdesign.sim.flight_cache`): a flight another
+table or another chapter already flew is read back, not flown again. The same
+columns can be flown on other scenarios (the paper's cases from another start)
+with another guidance file.
 """
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Mapping
 
 import pandas as pd
 
-from ..designs import load_scenario
+from ..sim.flight_cache import cached_flights
 from ..sim.result import FlightResult, FlightSummary
-from ..sim.simulator import FlightDesigns, simulate
 from .outcome import CATEGORIES, ERROR, FAILURE
 from .published_results import PublishedMonteCarlo, PublishedTable
 from .statistics import category_counts
@@ -145,19 +149,43 @@ def category_comparison(published: PublishedMonteCarlo, campaign_table: pd.DataF
     return frame
 
 
-def fly_published(table: PublishedTable, designs: FlightDesigns | None = None) -> dict[str, FlightResult]:
+def fly_published(
+    table: PublishedTable,
+    cache_dir: str | Path,
+    guidance: str | Path = "guidance.toml",
+    scenarios: Mapping[str, str | Path] | None = None,
+    workers: int = 1,
+) -> dict[str, FlightResult]:
     """Fly every column of a published table: its scenario file with its actuation configuration.
 
     Parameters
     ----------
     table : PublishedTable
         The paper's Table 5 or Table 6.
-    designs : FlightDesigns, optional
-        Design files of the flights; default the shipped ones.
+    cache_dir : str or Path
+        Folder of the flight cache (:func:`~rlvdesign.sim.flight_cache.cached_flights`).
+    guidance : str or Path, optional
+        Guidance design file of every flight; default the paper's
+        ``designs/guidance.toml``.
+    scenarios : Mapping[str, str or Path], optional
+        Scenario file flown for a column instead of its own, by column label
+        (the same column from another start); a column not named flies its own.
+    workers : int, optional
+        Processes flying the flights not yet in the cache.
 
     Returns
     -------
     dict of FlightResult
         By column label, in the paper's order.
+
+    Raises
+    ------
+    KeyError
+        When ``scenarios`` names a label that is not a column of the table.
     """
-    return {column.label: simulate(load_scenario(column.scenario), column.actuation, designs=designs) for column in table.columns}
+    replaced = dict(scenarios or {})
+    unknown = sorted(set(replaced) - {column.label for column in table.columns})
+    if unknown:
+        raise KeyError(f"{unknown} are not columns of {table.title!r}")
+    cases = {column.label: (replaced.get(column.label, column.scenario), column.actuation, guidance) for column in table.columns}
+    return cached_flights(cases, cache_dir, workers=workers)
