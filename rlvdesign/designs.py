@@ -262,6 +262,28 @@ class GuidanceConstraints:
 
 
 @dataclass(frozen=True)
+class ConicSolverSettings:
+    """Clarabel settings of the subproblem solves (``clarabel.DefaultSettings`` names).
+
+    Every key is optional; an absent key keeps Clarabel's own default.
+    """
+
+    tol_gap_abs: float | None = quantity(low=0.0, low_open=True, high=1.0, default=None, doc="absolute duality gap")
+    tol_gap_rel: float | None = quantity(low=0.0, low_open=True, high=1.0, default=None, doc="relative duality gap")
+    tol_feas: float | None = quantity(low=0.0, low_open=True, high=1.0, default=None, doc="primal and dual residuals")
+    max_iter: int | None = quantity(low=1, high=10000, default=None, doc="interior-point iterations")
+    equilibrate_enable: bool | None = quantity(default=None, doc="Ruiz equilibration of the KKT data")
+    presolve_enable: bool | None = quantity(default=None, doc="drop rows with infinite bounds")
+    direct_solve_method: str | None = quantity(choices=("auto", "qdldl", "faer"), default=None, doc="sparse LDL' factorisation")
+    iterative_refinement_enable: bool | None = quantity(default=None, doc="refine every KKT solve")
+    iterative_refinement_max_iter: int | None = quantity(low=1, high=100, default=None, doc="refinement steps per KKT solve")
+
+    def overrides(self) -> dict:
+        """The keys given in the file, as ``{name: value}`` for ``clarabel.DefaultSettings``."""
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if getattr(self, f.name) is not None}
+
+
+@dataclass(frozen=True)
 class ScvxAlgorithm:
     """Successive-convexification choices (paper section 3.2; DESIGN.md, "Guidance").
 
@@ -291,6 +313,7 @@ class ScvxAlgorithm:
     final_mass_tolerance_kg: float = quantity(low=0.0, low_open=True, high=1e4)
     time_of_flight_tolerance_s: float = quantity(low=0.0, low_open=True, high=100.0)
     step_tolerance: float = quantity(low=0.0, low_open=True, high=1e3, doc="Delta_tol of the paper's rule")
+    solver: ConicSolverSettings = quantity(default=ConicSolverSettings(), doc="Clarabel settings of the subproblem solves")
 
     def validate(self, check: Check) -> None:
         check(

@@ -235,14 +235,12 @@ def assemble(sub: Subproblem) -> tuple[sp.csc_matrix, np.ndarray, sp.csc_matrix,
     return P, q, A, b, cones, constant, lay
 
 
-def solve(sub: Subproblem, settings: dict | None = None) -> SubproblemSolution:
-    """Assemble and solve a subproblem with Clarabel.
+def solve(sub: Subproblem) -> SubproblemSolution:
+    """Assemble and solve a subproblem with Clarabel, with its ``solver_settings``.
 
     Parameters
     ----------
     sub : Subproblem
-    settings : dict, optional
-        Clarabel settings to override (``{"max_iter": 50}``).
 
     Returns
     -------
@@ -252,7 +250,7 @@ def solve(sub: Subproblem, settings: dict | None = None) -> SubproblemSolution:
     P, q, A, b, cones, constant, lay = assemble(sub)
     options = clarabel.DefaultSettings()
     options.verbose = False
-    for key, value in (settings or {}).items():
+    for key, value in sub.solver_settings.items():
         setattr(options, key, value)
     result = clarabel.DefaultSolver(P, q, A, b, cones, options).solve()
     status = str(result.status)

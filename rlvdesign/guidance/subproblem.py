@@ -21,7 +21,7 @@ the ratio test compares with the nonlinear merit (:mod:`.scvx`).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Mapping, Sequence
 
 import numpy as np
 
@@ -62,6 +62,9 @@ class Subproblem:
     virtual_control_norm : {"l1", "l2"}
     virtual_control_weight, trust_region_weight, time_weight : float
     time_penalty : {"quadratic", "linear"}
+    solver_settings : Mapping
+        Clarabel settings of the direct backend (:mod:`.clarabel_assembly`), by
+        ``clarabel.DefaultSettings`` name; absent names keep Clarabel's defaults.
     """
 
     A: np.ndarray
@@ -86,6 +89,7 @@ class Subproblem:
     trust_region_weight: float
     time_weight: float
     time_penalty: str
+    solver_settings: Mapping[str, object]
 
     @property
     def shape(self) -> tuple[int, int, int]:
@@ -180,7 +184,7 @@ def build_subproblem(
     discretisation : Discretisation
         Of ``problem.dynamics`` about ``reference`` [SI].
     algorithm : ScvxAlgorithm
-        Penalty weights and forms, the t_f step bound.
+        Penalty weights and forms, the t_f step bound, the conic solver's settings.
     radius : float or None
         Hard trust-region half-width (scaled), or None for the soft penalty alone.
     """
@@ -223,4 +227,5 @@ def build_subproblem(
         trust_region_weight=algorithm.trust_region_weight,
         time_weight=algorithm.time_weight,
         time_penalty=algorithm.time_penalty,
+        solver_settings=algorithm.solver.overrides(),
     )

@@ -1,0 +1,86 @@
+"""Clarabel settings of the subproblem solves (``[scvx.solver]`` of a guidance file).
+
+* The shipped guidance files give none: every subproblem is solved with
+  Clarabel's defaults.
+* The table is strict: an unknown key or an out-of-range value is a
+  DesignError naming the file and the dotted key.
+* The settings reach the solver: an iteration limit below what the solve needs
+  ends it at MaxIterations (an unusable solution); refinement off reaches the
+  same optimum as the default solve.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from rlvdesign.design import DESIGNS_DIR, DesignError
+from rlvdesign.designs import ConicSolverSettings, load_guidance
+from rlvdesign.guidance import clarabel_assembly
+from rlvdesign.guidance.discretisation import discretise
+from rlvdesign.guidance.subproblem import build_subproblem
+from test_guidance_engine import VerticalLanding
+
+SETTINGS = load_guidance()
+
+
+def _subproblem(solver: ConicSolverSettings):
+    problem = VerticalLanding(thrust_min_n=8000.0)
+    algorithm = dataclasses.replace(SETTINGS.scvx, solver=solver)
+    reference = problem.guess(12, 25.0)
+    disc = discretise(problem.dynamics, reference.states, reference.controls, 25.0, "foh", 0.1)
+    return build_subproblem(problem, reference, disc, algorithm, 0.3)
+
+
+def _guidance_with(tmp_path, solver_table: str):
+    """A guidance file: the shipped one with ``solver_table`` as its ``[scvx.solver]``."""
+    path = tmp_path / "guidance.toml"
+    path.write_text(f'base = "{(DESIGNS_DIR / "guidance.toml").as_posix()}"\n\n[scvx.solver]\n{solver_table}\n')
+    return path
+
+
+@pytest.mark.parametrize("path", ["guidance.toml", "guidance/table-fins.toml"])
+def test_shipped_guidance_files_keep_clarabel_defaults(path):
+    assert load_guidance(path).scvx.solver.overrides() == {}
+
+
+def test_solver_table_is_read(tmp_path):
+    settings = load_guidance(_guidance_with(tmp_path, 'iterative_refinement_enable = false\ndirect_solve_method = "faer"'))
+    assert settings.scvx.solver.overrides() == {"iterative_refinement_enable": False, "direct_solve_method": "faer"}
+
+
+@pytest.mark.parametrize(
+    "line, key",
+    [
+        ("max_iter = 0", "scvx.solver.max_iter"),
+        ("tol_feas = 0.0", "scvx.solver.tol_feas"),
+        ('direct_solve_method = "mkl"', "scvx.solver.direct_solve_method"),
+        ("static_regularization = true", "scvx.solver.static_regularization"),
+        ("presolve_enable = 1", "scvx.solver.presolve_enable"),
+    ],
+)
+def test_solver_table_is_strict(tmp_path, line, key):
+    path = _guidance_with(tmp_path, line)
+    with pytest.raises(DesignError) as error:
+        load_guidance(path)
+    assert error.value.key == key
+    assert str(path) in str(error.value)
+
+
+def test_iteration_limit_reaches_the_solver():
+    default = clarabel_assembly.solve(_subproblem(ConicSolverSettings()))
+    assert default.status == "Solved"
+    limited = clarabel_assembly.solve(_subproblem(ConicSolverSettings(max_iter=2)))
+    assert limited.status == "MaxIterations"
+    assert not limited.usable and np.isnan(limited.objective)
+
+
+def test_refinement_off_reaches_the_default_optimum():
+    default = clarabel_assembly.solve(_subproblem(ConicSolverSettings()))
+    unrefined = clarabel_assembly.solve(_subproblem(ConicSolverSettings(iterative_refinement_enable=False)))
+    assert unrefined.status == "Solved"
+    assert unrefined.objective == pytest.approx(default.objective, rel=1e-6, abs=1e-7)
+    np.testing.assert_allclose(unrefined.states, default.states, atol=2e-4)
+    np.testing.assert_allclose(unrefined.controls, default.controls, atol=2e-4)
