@@ -6,7 +6,9 @@ iteration, verdicts), the ratio of total wall time to summed solver time,
 the split of the SCvx iterations (discretisation, assembly, solver,
 assessment, other: per iteration and as a share of the solver time; the
 first call's initialisation, the point-mass solve and its lift, apart), and
-warm re-solves from states along the nominal solution at t = 10, 20, ..., 80 s. Then the robustness
+warm re-solves from states along the nominal solution at t = 10, 20, ..., 80 s. Then the first call
+of the guidance that flies (``guidance/table-fins.toml`` on the reachable divert: table
+aerodynamics and fins, homotopy, descent corridor) with the same split. Then the robustness
 campaign of ``[robustness]`` in ``guidance.toml`` at the design file's K:
 both rates and every failure with its seed and reason.
 
@@ -31,6 +33,8 @@ WARM_TIMES_S = tuple(float(t) for t in range(10, 90, 10))
 #: Iteration limits of the acceptance (issue "SCvx guidance").
 FEASIBLE_WITHIN = 15
 WARM_FEASIBLE_WITHIN, WARM_CONVERGED_WITHIN = 4, 8
+#: Scenario and guidance design files of the closed-loop flights.
+FLIGHT_SCENARIO, FLIGHT_GUIDANCE = "scenarios/reachable-divert.toml", "guidance/table-fins.toml"
 
 
 #: Parts of an SCvx iteration: (label, Iteration attribute).
@@ -91,6 +95,16 @@ def _nodes(nodes: int, settings, vehicle, scenario) -> None:
     print(f"  warm re-solves, {_split_line(warm_history)}", flush=True)
 
 
+def _flight_guidance(vehicle) -> None:
+    """First call of the flight guidance on its scenario: solve line and per-iteration split."""
+    settings, scenario = load_guidance(FLIGHT_GUIDANCE), load_scenario(FLIGHT_SCENARIO)
+    guidance = guidance_for(vehicle, scenario, settings)
+    first = guidance.solve(0.0, initial_state(scenario), attitude_fixed=scenario.initial.quaternion is not None)
+    print(f"{FLIGHT_GUIDANCE} on {FLIGHT_SCENARIO}, K = {settings.nodes}:", flush=True)
+    print("  " + _solve_line("first call", first), flush=True)
+    print(f"  first call, {_split_line(first.history)}", flush=True)
+
+
 def _campaign(settings, vehicle, scenario) -> None:
     dispersions = load_dispersions()
     cases = int(os.environ.get("GUIDANCE_BENCH_CASES", settings.robustness.cases))
@@ -127,6 +141,7 @@ def main() -> None:
     settings, vehicle, scenario = load_guidance(), load_vehicle(), load_scenario()
     for nodes in (50, 100):
         _nodes(nodes, settings, vehicle, scenario)
+    _flight_guidance(vehicle)
     _campaign(settings, vehicle, scenario)
 
 
