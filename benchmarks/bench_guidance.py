@@ -6,9 +6,11 @@ iteration, verdicts), the ratio of total wall time to summed solver time,
 the split of the SCvx iterations (discretisation, assembly, solver,
 assessment, other: per iteration and as a share of the solver time; the
 first call's initialisation, the point-mass solve and its lift, apart), and
-warm re-solves from states along the nominal solution at t = 10, 20, ..., 80 s. Then the first call
-of the guidance that flies (``guidance/table-fins.toml`` on the reachable divert: table
-aerodynamics and fins, homotopy, descent corridor) with the same split. Then the robustness
+warm re-solves from states along the nominal solution at t = 10, 20, ..., 80 s. Then, for the
+nominal first call and the first call of the guidance that flies (``guidance/table-fins.toml``
+on the reachable divert: table aerodynamics and fins, homotopy, descent corridor), the same
+solve line and split with each candidate of Clarabel settings (``[scvx.solver]``): the
+solver's share and the solution it lands on (m_f, t_f) side by side. Then the robustness
 campaign of ``[robustness]`` in ``guidance.toml`` at the design file's K:
 both rates and every failure with its seed and reason.
 
@@ -33,8 +35,19 @@ WARM_TIMES_S = tuple(float(t) for t in range(10, 90, 10))
 #: Iteration limits of the acceptance (issue "SCvx guidance").
 FEASIBLE_WITHIN = 15
 WARM_FEASIBLE_WITHIN, WARM_CONVERGED_WITHIN = 4, 8
-#: Scenario and guidance design files of the closed-loop flights.
-FLIGHT_SCENARIO, FLIGHT_GUIDANCE = "scenarios/reachable-divert.toml", "guidance/table-fins.toml"
+#: First calls compared across solver settings: the nominal spherical solve and the
+#: guidance that flies, on its scenario (scenario file, guidance file).
+FIRST_CALLS = (
+    ("scenarios/nominal.toml", "guidance.toml"),
+    ("scenarios/reachable-divert.toml", "guidance/table-fins.toml"),
+)
+#: Clarabel settings tried on them: (label, ``[scvx.solver]`` keys over the file's own).
+SOLVER_CANDIDATES = (
+    ("as the file", {}),
+    ("no refinement", {"iterative_refinement_enable": False}),
+    ("tol 1e-6", {"tol_gap_abs": 1e-6, "tol_gap_rel": 1e-6, "tol_feas": 1e-6}),
+    ("faer", {"direct_solve_method": "faer"}),
+)
 
 
 #: Parts of an SCvx iteration: (label, Iteration attribute).
@@ -95,14 +108,18 @@ def _nodes(nodes: int, settings, vehicle, scenario) -> None:
     print(f"  warm re-solves, {_split_line(warm_history)}", flush=True)
 
 
-def _flight_guidance(vehicle) -> None:
-    """First call of the flight guidance on its scenario: solve line and per-iteration split."""
-    settings, scenario = load_guidance(FLIGHT_GUIDANCE), load_scenario(FLIGHT_SCENARIO)
-    guidance = guidance_for(vehicle, scenario, settings)
-    first = guidance.solve(0.0, initial_state(scenario), attitude_fixed=scenario.initial.quaternion is not None)
-    print(f"{FLIGHT_GUIDANCE} on {FLIGHT_SCENARIO}, K = {settings.nodes}:", flush=True)
-    print("  " + _solve_line("first call", first), flush=True)
-    print(f"  first call, {_split_line(first.history)}", flush=True)
+def _solver_candidates(vehicle) -> None:
+    """First calls of :data:`FIRST_CALLS` with every :data:`SOLVER_CANDIDATES` entry: solve line and split."""
+    for scenario_file, guidance_file in FIRST_CALLS:
+        base, scenario = load_guidance(guidance_file), load_scenario(scenario_file)
+        print(f"{guidance_file} on {scenario_file}, K = {base.nodes}, first call by [scvx.solver] candidate:", flush=True)
+        for label, keys in SOLVER_CANDIDATES:
+            solver = dataclasses.replace(base.scvx.solver, **keys)
+            settings = dataclasses.replace(base, scvx=dataclasses.replace(base.scvx, solver=solver))
+            guidance = guidance_for(vehicle, scenario, settings)
+            first = guidance.solve(0.0, initial_state(scenario), attitude_fixed=scenario.initial.quaternion is not None)
+            print("  " + _solve_line(label, first), flush=True)
+            print(f"    {_split_line(first.history)}", flush=True)
 
 
 def _campaign(settings, vehicle, scenario) -> None:
@@ -141,7 +158,7 @@ def main() -> None:
     settings, vehicle, scenario = load_guidance(), load_vehicle(), load_scenario()
     for nodes in (50, 100):
         _nodes(nodes, settings, vehicle, scenario)
-    _flight_guidance(vehicle)
+    _solver_candidates(vehicle)
     _campaign(settings, vehicle, scenario)
 
 
