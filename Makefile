@@ -43,7 +43,7 @@ gains: $(STAMP)
 	$(PY) -m rlvdesign gains
 
 montecarlo: $(STAMP)
-	$(PY) -m rlvdesign montecarlo --runs 100 --seed 1 --actuation tvc+fins --out out/montecarlo
+	$(PY) -m rlvdesign montecarlo --runs 100 --seed 1 --actuation tvc+fins --scenario scenarios/reachable-divert.toml --guidance guidance/table-fins.toml --out out/montecarlo
 
 bench: $(STAMP)
 	$(PY) -m benchmarks
