@@ -18,6 +18,7 @@ from rlvdesign.campaigns.paper_comparison import (
     flight_comparison,
     fly_published,
     guidance_failed_cases,
+    published_cases,
 )
 from rlvdesign.campaigns.published_results import (
     PUBLISHED_RESULTS_FILE,
@@ -206,3 +207,15 @@ def test_published_columns_from_another_start_with_another_guidance(tmp_path, fl
     assert {aerodynamics for _, _, aerodynamics in flown} == {"table+fins"}
     with pytest.raises(KeyError, match="Case 4"):
         fly_published(table, tmp_path, scenarios={"Case 4": "scenarios/reachable-divert.toml"})
+
+
+def test_published_cases_name_each_columns_flight():
+    table = load_published_results().table_6
+    assert published_cases(table) == {
+        "Case 1": ("scenarios/wind-case-1.toml", "tvc+fins", "guidance.toml"),
+        "Case 2": ("scenarios/wind-case-2.toml", "tvc+fins", "guidance.toml"),
+        "Case 3": ("scenarios/wind-case-3.toml", "tvc+fins", "guidance.toml"),
+    }
+    moved = published_cases(table, "guidance/table-fins.toml", {"Case 3": "scenarios/reachable-wind-case-3.toml"})
+    assert moved["Case 3"] == ("scenarios/reachable-wind-case-3.toml", "tvc+fins", "guidance/table-fins.toml")
+    assert moved["Case 1"] == ("scenarios/wind-case-1.toml", "tvc+fins", "guidance/table-fins.toml")

@@ -15,11 +15,12 @@ inputs):
   the difference in percentage points.
 
 :func:`fly_published` flies the columns of a published table (each names its
-scenario file and actuation configuration) for :func:`flight_comparison`,
-through the flight cache (:mod:`rlvdesign.sim.flight_cache`): a flight another
-table or another chapter already flew is read back, not flown again. The same
-columns can be flown on other scenarios (the paper's cases from another start)
-with another guidance file.
+scenario file and actuation configuration: :func:`published_cases`) for
+:func:`flight_comparison`, through the flight cache
+(:mod:`rlvdesign.sim.flight_cache`): a flight another table or another
+chapter already flew is read back, not flown again. The same columns can be
+flown on other scenarios (the paper's cases from another start) with another
+guidance file.
 """
 
 from __future__ import annotations
@@ -149,34 +150,28 @@ def category_comparison(published: PublishedMonteCarlo, campaign_table: pd.DataF
     return frame
 
 
-def fly_published(
+def published_cases(
     table: PublishedTable,
-    cache_dir: str | Path,
     guidance: str | Path = "guidance.toml",
     scenarios: Mapping[str, str | Path] | None = None,
-    workers: int = 1,
-) -> dict[str, FlightResult]:
-    """Fly every column of a published table: its scenario file with its actuation configuration.
+) -> dict[str, tuple[str | Path, str, str | Path]]:
+    """The flight of every column of a published table, as :func:`~rlvdesign.sim.flight_cache.cached_flights` takes it.
 
     Parameters
     ----------
     table : PublishedTable
         The paper's Table 5 or Table 6.
-    cache_dir : str or Path
-        Folder of the flight cache (:func:`~rlvdesign.sim.flight_cache.cached_flights`).
     guidance : str or Path, optional
         Guidance design file of every flight; default the paper's
         ``designs/guidance.toml``.
     scenarios : Mapping[str, str or Path], optional
         Scenario file flown for a column instead of its own, by column label
         (the same column from another start); a column not named flies its own.
-    workers : int, optional
-        Processes flying the flights not yet in the cache.
 
     Returns
     -------
-    dict of FlightResult
-        By column label, in the paper's order.
+    dict
+        Column label -> (scenario file, actuation, guidance file), in the paper's order.
 
     Raises
     ------
@@ -187,5 +182,32 @@ def fly_published(
     unknown = sorted(set(replaced) - {column.label for column in table.columns})
     if unknown:
         raise KeyError(f"{unknown} are not columns of {table.title!r}")
-    cases = {column.label: (replaced.get(column.label, column.scenario), column.actuation, guidance) for column in table.columns}
-    return cached_flights(cases, cache_dir, workers=workers)
+    return {column.label: (replaced.get(column.label, column.scenario), column.actuation, guidance) for column in table.columns}
+
+
+def fly_published(
+    table: PublishedTable,
+    cache_dir: str | Path,
+    guidance: str | Path = "guidance.toml",
+    scenarios: Mapping[str, str | Path] | None = None,
+    workers: int = 1,
+) -> dict[str, FlightResult]:
+    """Fly every column of a published table through the flight cache (:func:`published_cases`).
+
+    Parameters
+    ----------
+    table : PublishedTable
+        The paper's Table 5 or Table 6.
+    cache_dir : str or Path
+        Folder of the flight cache (:func:`~rlvdesign.sim.flight_cache.cached_flights`).
+    guidance, scenarios
+        As :func:`published_cases`.
+    workers : int, optional
+        Processes flying the flights not yet in the cache.
+
+    Returns
+    -------
+    dict of FlightResult
+        By column label, in the paper's order.
+    """
+    return cached_flights(published_cases(table, guidance, scenarios), cache_dir, workers=workers)
