@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 
 from rlvdesign.design import DesignError, load_document
@@ -32,5 +34,8 @@ def test_the_table_fins_guidance_file_is_the_default_with_its_overrides():
     assert (default.aerodynamics, flight.aerodynamics) == ("spherical", "table+fins")
     assert flight.homotopy_weights and all(0.0 < w < 1.0 for w in flight.homotopy_weights)
     assert flight.constraints.descent_corridor_time_constant_s > 0.0
-    assert flight.constraints.thrust_max_n == default.constraints.thrust_max_n
-    assert flight.scvx == default.scvx and flight.nodes == default.nodes
+    assert flight.constraints.thrust_max_n < default.constraints.thrust_max_n  # a control margin
+    assert flight.constraints.max_gimbal_deg < default.constraints.max_gimbal_deg
+    assert flight.constraints.glide_slope_deg == default.constraints.glide_slope_deg
+    assert dataclasses.replace(flight.scvx, solver=default.scvx.solver) == default.scvx and flight.nodes == default.nodes
+    assert flight.scvx.solver.overrides() == {"iterative_refinement_enable": False}
