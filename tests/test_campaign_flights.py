@@ -74,6 +74,6 @@ def test_the_recorded_flight_flies_the_sampled_dispersions(tmp_root):
     air = np.column_stack([flight[f"velocity_{a}"].values[:-1] - flight[f"wind_{a}"].values[:-1] for a in ("up", "east", "north")])
     expected = 0.5 * row["density_scale"] * nominal.density(altitude) * np.sum(air**2, axis=1)
     np.testing.assert_allclose(flight["dynamic_pressure"].values[:-1], expected, rtol=1e-9)
-    burning = flight["thrust_ref"].values > 1e3
-    ratio = flight["thrust"].values[burning] / flight["thrust_ref"].values[burning]
+    burning = flight["thrust_command"].values > 1e3
+    ratio = flight["thrust"].values[burning] / flight["thrust_command"].values[burning]
     assert np.median(ratio) == pytest.approx(row["thrust_scale"], rel=1e-3)

@@ -41,9 +41,9 @@ def _guidance_with(tmp_path, solver_table: str):
     return path
 
 
-@pytest.mark.parametrize("path", ["guidance.toml", "guidance/table-fins.toml"])
-def test_shipped_guidance_files_keep_clarabel_defaults(path):
-    assert load_guidance(path).scvx.solver.overrides() == {}
+def test_the_shipped_guidance_files_set_only_the_measured_solver_choice():
+    assert load_guidance("guidance.toml").scvx.solver.overrides() == {}
+    assert load_guidance("guidance/table-fins.toml").scvx.solver.overrides() == {"iterative_refinement_enable": False}
 
 
 def test_solver_table_is_read(tmp_path):

@@ -63,6 +63,7 @@ TELEMETRY_CHANNELS = (
     Channel("beta", "rad", "sideslip angle, eq. (9)"),
     Channel("total_angle", "rad", "angle between x_B and the air-relative velocity (pi: tail-first)"),
     Channel("reference_stale", "1", "1 while flying a reference kept after a failed guidance call"),
+    Channel("thrust_command", "N", "thrust magnitude command: T_ref plus the vertical-channel correction"),
 )
 
 
@@ -126,7 +127,7 @@ class FlightComputer:
         """
         reference = self.schedule.update(time_s, state).at(time_s)
         dcm = np.array(dcm_body_from_inertial(tuple(state[QUATERNION].tolist())))
-        thrust_ref = self.thrust_command(reference, state, dcm)
+        thrust_command = self.thrust_command(reference, state, dcm)
         phi, theta, psi = euler_from_dcm(dcm)
         altitude = float(state[ALTITUDE])
         v_air_body = dcm @ (state[VELOCITY] - wind_m_s)
@@ -134,11 +135,11 @@ class FlightComputer:
         dynamic_pressure = 0.5 * self.atmosphere.density(altitude) * airspeed * airspeed
         x_cg = float(self.mass_properties.cg_station(float(state[MASS])))
         _, j_transverse = self.mass_properties.inertia(float(state[MASS]))
-        mu_tvc = tvc_effectiveness(thrust_ref, x_cg, float(j_transverse), self.vehicle.tvc)
+        mu_tvc = tvc_effectiveness(thrust_command, x_cg, float(j_transverse), self.vehicle.tvc)
         mu_fin = float(fin_effectiveness(alpha, beta, dynamic_pressure, x_cg, float(j_transverse), self.vehicle.fins))
         references = (float(reference[ReferenceTrack.THETA]), float(reference[ReferenceTrack.PSI]))
-        command = self.autopilot.step(altitude, (float(theta), float(psi)), references, thrust_ref, mu_tvc, mu_fin)
-        output = self.actuation.step(thrust_ref, command.deflections_rad)
+        command = self.autopilot.step(altitude, (float(theta), float(psi)), references, thrust_command, mu_tvc, mu_fin)
+        output = self.actuation.step(thrust_command, command.deflections_rad)
         telemetry = np.concatenate(
             [
                 reference[: ReferenceTrack.PSI + 1],
@@ -152,6 +153,7 @@ class FlightComputer:
                 command.outputs,
                 [mu_tvc, mu_fin, command.slot, dynamic_pressure, airspeed / self.atmosphere.speed_of_sound(altitude)],
                 [alpha, beta, math.atan2(math.hypot(v_air_body[1], v_air_body[2]), v_air_body[0]), float(self.schedule.solution.stale)],
+                [thrust_command],
             ]
         )
         return output.plant_inputs, telemetry
