@@ -1,4 +1,4 @@
-"""Wall time of one nominal closed-loop flight (``tvc+fins``), split by part.
+"""Wall time of one closed-loop landing (``tvc+fins``, the ``make run`` flight), split by part.
 
 Target (issue "Closed-loop 6-DoF simulator"): under 15 s on the project
 machine, i.e. at least 7x faster than real time for a ~110 s descent.
@@ -6,13 +6,14 @@ machine, i.e. at least 7x faster than real time for a ~110 s descent.
 
 from __future__ import annotations
 
-from rlvdesign.designs import load_scenario
-from rlvdesign.sim.simulator import simulate
+from rlvdesign.designs import load_guidance, load_scenario
+from rlvdesign.sim.simulator import FlightDesigns, simulate
 
 
 def main() -> None:
-    """Fly the nominal scenario once and print the wall time split and the real-time ratio."""
-    result = simulate(load_scenario("scenarios/nominal.toml"), "tvc+fins")
+    """Fly the reachable divert once and print the wall time split and the real-time ratio."""
+    designs = FlightDesigns(guidance=load_guidance("guidance/table-fins.toml"))
+    result = simulate(load_scenario("scenarios/reachable-divert.toml"), "tvc+fins", designs=designs)
     s = result.summary
     ticks = result.timeseries.sizes["time"]
     rows = [
