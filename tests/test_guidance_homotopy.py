@@ -32,6 +32,7 @@ def test_blend_interpolates_rates_and_jacobians_between_the_models(models):
         blended = BlendedDynamics(spherical, table, weight).evaluate(x, u)
         for a, b, c in zip(start, end, blended):
             np.testing.assert_allclose(c, (1.0 - weight) * a + weight * b, rtol=1e-12, atol=1e-12)
+        np.testing.assert_array_equal(BlendedDynamics(spherical, table, weight).rates(x, u), blended[0])
     # the models differ where it matters, so the blend is not trivially either one
     assert np.max(np.abs(start[0][:, 11:] - end[0][:, 11:])) > 0.1
 

@@ -46,6 +46,14 @@ class BlendedDynamics:
         self.start, self.end, self.weight = start, end, float(weight)
         self.n_states, self.n_controls = end.n_states, end.n_controls
 
+    def rates(self, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """``f`` of the blend alone (no Jacobians): what the interval propagation needs."""
+        if self.weight == 0.0:
+            return self.start.rates(x, u)
+        if self.weight == 1.0:
+            return self.end.rates(x, u)
+        return (1.0 - self.weight) * self.start.rates(x, u) + self.weight * self.end.rates(x, u)
+
     def evaluate(self, x: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(f, A, B)`` of the blend at stacked nodes (see :meth:`.problem.Dynamics.evaluate`)."""
         if self.weight == 0.0:
