@@ -19,6 +19,7 @@ import io
 import numpy as np
 import pytest
 
+from rlvdesign.control.limits import plant_limit
 from rlvdesign.control.linearisation import Linearisation, stored_design_point
 from rlvdesign.control.metrics import REQUIREMENTS, slacks
 from rlvdesign.control.regeneration import PLANES, check, table_files
@@ -71,6 +72,11 @@ def test_stored_loop_is_what_python_control_measures(design, index, plane):
     assert REQUIREMENTS[int(np.argmin(worst))] == record.binding
     # a loop is stored as met exactly when every requirement holds on every plant
     assert (record.status == "met") == bool(np.all(worst > 0.0)), dict(zip(REQUIREMENTS, np.round(worst, 4)))
+    # a miss carries the plant limit behind it, recomputed from the plants (None: the tuner's best)
+    expected = None
+    if record.status == "not met":
+        expected = plant_limit(plants, record.gains(), CONTROL.requirements.min_damping_ratio, NOMINAL.actuators(slot, design))
+    assert record.limit == expected
 
 
 def test_no_authority_slots_have_no_plant():
@@ -78,15 +84,35 @@ def test_no_authority_slots_have_no_plant():
         for slot in table.slots:
             linearised = NOMINAL.linearise(stored_design_point(slot))
             for plane in PLANES:
+                record = getattr(slot, plane)
                 has_plants = bool(NOMINAL.plants(linearised, design, plane))
-                assert has_plants == (getattr(slot, plane).status != "no authority"), (design, slot.index, plane)
+                assert has_plants == (record.status != "no authority"), (design, slot.index, plane)
+                if not has_plants:
+                    assert record.limit == NOMINAL.authority_shortfall(linearised, design)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="pitch slots 0, 4 and 7 of the control-moment design miss phase margin or damping by 1-4 % "
+    "of the bound with no plant limit shown: a search with 4x the population and 7x the generations "
+    "finds the same optimum (the gain-scheduling chapter)",
+)
+def test_every_missed_loop_is_explained_by_a_plant_limit():
+    unexplained = [
+        (design, slot.index, plane)
+        for design, table in TABLES.items()
+        for slot in table.slots
+        for plane in PLANES
+        if getattr(slot, plane).status != "met" and not getattr(slot, plane).limit
+    ]
+    assert unexplained == []
 
 
 @pytest.mark.xfail(
     strict=True,
     reason="out of reach with the current reference: the TVC-only design has no authority in the coast "
-    "(guidance thrust floor 0 N) and some boost loops of the control-moment design cannot meet "
-    "the requirements through both actuators (see the gain-scheduling chapter)",
+    "(guidance thrust floor 0 N; the TVC needs 21-27 kN there) and 7 boost loops of the control-moment "
+    "design miss (4 on a plant limit of the fins plant, 3 by 1-4 %; see the gain-scheduling chapter)",
 )
 def test_every_loop_meets_all_five_requirements():
     statuses = [getattr(s, p).status for t in TABLES.values() for s in t.slots for p in PLANES]

@@ -66,6 +66,9 @@ REFERENCE_COLUMNS = (
 ALTITUDE = 1
 QUATERNION = slice(7, 11)
 
+#: Actuators each design configuration may steer with (a slot uses those with authority).
+DESIGN_ACTUATORS = {"tvc": ("tvc",), "control-moment": ("tvc", "fins")}
+
 #: Input column of each actuator in the reduced systems (48).
 ACTUATOR_COLUMN = {"tvc": 0, "fins": 1}
 
@@ -240,11 +243,48 @@ class Linearisation:
         systems = {"pitch": self.model.pitch(operating), "yaw": self.model.yaw(operating)}
         return SlotLinearisation(point, systems, mu_tvc, mu_fin, 0.5 * density * airspeed**2)
 
-    def has_authority(self, slot: SlotLinearisation, actuator: str) -> bool:
-        """Whether an actuator's largest control acceleration reaches the floor."""
+    def control_acceleration(self, slot: SlotLinearisation, actuator: str) -> float:
+        """An actuator's largest control acceleration ``|mu| beta_max`` at a slot [rad/s^2]."""
         actuators = {"tvc": (slot.mu_tvc, self.vehicle.tvc.actuator), "fins": (slot.mu_fin, self.vehicle.fins.actuator)}
         mu, limits = actuators[actuator]
-        return abs(mu) * limits.max_deflection_rad >= np.radians(self.authority.min_control_acceleration_deg_s2)
+        return abs(mu) * limits.max_deflection_rad
+
+    def has_authority(self, slot: SlotLinearisation, actuator: str) -> bool:
+        """Whether an actuator's largest control acceleration reaches the floor."""
+        return self.control_acceleration(slot, actuator) >= np.radians(self.authority.min_control_acceleration_deg_s2)
+
+    def actuators(self, slot: SlotLinearisation, design: str) -> list[str]:
+        """The actuators a design steers with at a slot, in the order of :meth:`plants`.
+
+        Parameters
+        ----------
+        slot : SlotLinearisation
+        design : {"tvc", "control-moment"}
+        """
+        if design not in DESIGN_ACTUATORS:
+            raise ValueError(f"unknown design {design!r}; expected one of {', '.join(DESIGN_ACTUATORS)}")
+        return [actuator for actuator in DESIGN_ACTUATORS[design] if self.has_authority(slot, actuator)]
+
+    def authority_shortfall(self, slot: SlotLinearisation, design: str) -> str:
+        """Each candidate actuator's largest control acceleration against the floor (a sentence).
+
+        Parameters
+        ----------
+        slot : SlotLinearisation
+        design : {"tvc", "control-moment"}
+        """
+        reach = ", ".join(
+            f"{name} {np.degrees(self.control_acceleration(slot, name)):.3g}" for name in DESIGN_ACTUATORS[design]
+        )
+        floor = self.authority.min_control_acceleration_deg_s2
+        thrust = float(np.linalg.norm(slot.point.thrust_body_n)) / 1e3
+        tvc = np.degrees(self.control_acceleration(slot, "tvc"))
+        # mu_TVC (50) is proportional to the thrust: the thrust at which the TVC reaches the floor
+        needed = f"; the TVC reaches it at about {thrust * floor / tvc:.3g} kN" if tvc > 0.0 else ""
+        return (
+            f"largest control acceleration |mu| beta_max [deg/s^2]: {reach}; floor {floor:g} "
+            f"(reference thrust {thrust:.3g} kN{needed})"
+        )
 
     def plants(self, slot: SlotLinearisation, design: str, plane: str, effectiveness_scale: float = 1.0) -> list[SisoPlant]:
         """The SISO plants a loop is designed on (empty: no authority).
@@ -260,15 +300,12 @@ class Linearisation:
         system = slot.systems[plane]
         lags = {"tvc": self.vehicle.tvc.actuator.lag_s, "fins": self.vehicle.fins.actuator.lag_s}
         if design == "tvc":
-            routes = [("tvc", system)] if self.has_authority(slot, "tvc") else []
-        elif design == "control-moment":
+            routes = [("tvc", system) for _ in self.actuators(slot, design)]
+        else:
             routes = [
                 (actuator, control_moment_form(system, slot.mu_tvc, slot.mu_fin, actuator))
-                for actuator in ("tvc", "fins")
-                if self.has_authority(slot, actuator)
+                for actuator in self.actuators(slot, design)
             ]
-        else:
-            raise ValueError(f"unknown design {design!r}; expected 'tvc' or 'control-moment'")
         plants = []
         for actuator, routed in routes:
             column = ACTUATOR_COLUMN[actuator] if design == "tvc" else 0

@@ -57,6 +57,7 @@ from .linearisation import (
     design_points,
     reference_slots,
 )
+from .limits import plant_limit
 from .metrics import LoopMetrics, binding, slacks
 from .plant import SisoPlant
 from .tables import (
@@ -99,6 +100,8 @@ class LoopTask:
     slot: int
     plane: str
     plants: tuple[SisoPlant, ...]
+    actuators: tuple[str, ...]
+    authority_shortfall: str
     requirements: Requirements
     evaluation: Evaluation
     tuning: Tuning
@@ -189,15 +192,17 @@ def design_loop(task: LoopTask) -> LoopOutcome:
     """Tune one loop and re-measure it with python-control."""
     start = time.process_time()
     if not task.plants:
-        record = LoopRecord(status="no authority", binding="authority")
+        record = LoopRecord(status="no authority", binding="authority", limit=task.authority_shortfall)
         return LoopOutcome(task.design, task.slot, task.plane, record, None, time.process_time() - start)
     result = tune(task.plants, task.requirements, task.evaluation, task.tuning)
     measured = worst_case([verify_loop(p, result.gains, task.requirements, task.evaluation) for p in task.plants])
     slack = slacks(measured, task.requirements)
     name, worst = binding(slack)
     g = result.gains
+    met = worst > 0.0 and measured.stable
+    limit = None if met else plant_limit(task.plants, g, task.requirements.min_damping_ratio, task.actuators)
     record = LoopRecord(
-        status="met" if worst > 0.0 and measured.stable else "not met",
+        status="met" if met else "not met",
         binding=name,
         worst_slack=float(worst),
         kp=g.kp,
@@ -211,6 +216,7 @@ def design_loop(task: LoopTask) -> LoopOutcome:
         gain_margin_db=finite_or_none(measured.gain_margin_db),
         phase_margin_deg=finite_or_none(measured.phase_margin_deg),
         min_damping=finite_or_none(measured.min_damping),
+        limit=limit,
     )
     return LoopOutcome(task.design, task.slot, task.plane, record, measured, time.process_time() - start)
 
@@ -223,6 +229,8 @@ def loop_tasks(slots: Sequence[SlotLinearisation], linearisation: Linearisation,
             slot.point.index,
             plane,
             tuple(linearisation.plants(slot, design, plane)),
+            tuple(linearisation.actuators(slot, design)),
+            linearisation.authority_shortfall(slot, design),
             control.requirements,
             control.evaluation,
             control.tuning,
@@ -381,6 +389,10 @@ def print_table(table: GainTable, stream=sys.stdout) -> None:
         low, high = (round(h / 1e3, 2) + 0.0 for h in (slot.altitude_low_m, slot.altitude_high_m))
         print(f"{slot.index:>4} {low:5.2f}-{high:5.2f} | " + " | ".join(cells), file=stream)
     print(f"{met} of {2 * len(table.slots)} loops meet all five requirements", file=stream)
+    limits = [(slot.index, plane, getattr(slot, plane)) for slot in table.slots for plane in PLANES]
+    shown = [(index, plane, r.limit) for index, plane, r in limits if r.status == "not met" and r.limit]
+    for index, plane, limit in shown:
+        print(f"  slot {index} {plane}, plant limit: {limit}", file=stream)
 
 
 def check(stream=sys.stdout, designs_dir: Path = DESIGNS_DIR) -> int:

@@ -64,6 +64,9 @@ class LoopRecord:
     gain_margin_db: float | None = quantity(default=None)
     phase_margin_deg: float | None = quantity(default=None)
     min_damping: float | None = quantity(default=None)
+    limit: str | None = quantity(
+        default=None, doc="the plant limit behind a miss (rlvdesign.control.limits), or the authority shortfall"
+    )
 
     def gains(self) -> PidGains | None:
         """The stored controller (None without authority)."""
