@@ -10,7 +10,7 @@ import pytest
 from rlvdesign.control.metrics import REQUIREMENTS, slacks
 from rlvdesign.control.pid import PidGains
 from rlvdesign.control.plant import attitude_plant
-from rlvdesign.control.tuner import feedback_gains, loop_shaping_seeds, tune
+from rlvdesign.control.tuner import SearchSpace, feedback_gains, grid_search, loop_shaping_seeds, tune
 from rlvdesign.control.verification import verify_loop
 from rlvdesign.designs import load_control
 
@@ -103,3 +103,19 @@ def test_tuned_gains_are_real_pid_gains():
     assert all(type(v) is float for v in dataclasses.astuple(gains))
     assert TUNING.derivative_filter_time_s[0] * (1 - 1e-9) <= gains.tf_s <= TUNING.derivative_filter_time_s[1]
     assert TUNING.setpoint_weight_b[0] <= gains.b <= TUNING.setpoint_weight_b[1]
+
+
+def test_grid_search_finds_designs_where_the_tuner_meets_and_scores_like_the_tuner():
+    plant = attitude_plant(0.25, 0.0, 3.0, 0.02, TOL)
+    tuned = tune(plant, REQ, EVAL, TUNING)
+    assert tuned.meets_requirements
+    grid = grid_search(plant, REQ, EVAL, TUNING, counts=(8, 6, 8, 3))
+    assert grid.candidates == 8 * 6 * 8 * 3
+    assert 0 < grid.meeting <= grid.candidates
+    # the best grid point re-scored by the tuner's own search gives the same worst slack
+    rescored = SearchSpace.of(plant, REQ, EVAL, TUNING).search(grid.best[None, :])[1][0]
+    assert rescored == pytest.approx(grid.best_worst_slack)
+    space = SearchSpace.of(plant, REQ, EVAL, TUNING)
+    assert np.all(np.log(grid.best) >= space.log_bounds[:, 0] - 1e-12)
+    assert np.all(np.log(grid.best) <= space.log_bounds[:, 1] + 1e-12)
+

@@ -45,6 +45,9 @@ from .plant import SisoPlant
 #: the batch of step responses times the grid of setpoint weights).
 SEED_BATCH = 16
 
+#: Grid candidates scored per batch by :func:`grid_search`.
+GRID_BATCH = 512
+
 #: Fewest members differential evolution works with (random members fill up).
 POPULATION_MINIMUM = 5
 
@@ -195,6 +198,111 @@ def worst_case(metrics: Sequence[LoopMetrics]) -> LoopMetrics:
     )
 
 
+@dataclass(frozen=True)
+class SearchSpace:
+    """What the tuner searches for one loop: signed plants, weight search, seeds and box.
+
+    Attributes
+    ----------
+    sign : float
+        The plants' control sign (taken out of ``signed``, put back into the gains).
+    signed : list of SisoPlant
+        The plants with positive gains meaning negative feedback.
+    search : WeightSearch
+        Best setpoint weights and worst slack of feedback candidates.
+    seeds : ndarray, shape (S, 4)
+        Loop-shaping seeds ``[Kp, Ti, Td, Tf]``.
+    log_bounds : ndarray, shape (4, 2)
+        Box of the refinement in ``log [Kp, Ti, Td, Tf]``: Kp and Td over the
+        seeds' range widened by ``refinement_gain_factor``, Ti and Tf over
+        their design bounds.
+    """
+
+    sign: float
+    signed: list[SisoPlant]
+    search: WeightSearch
+    seeds: np.ndarray
+    log_bounds: np.ndarray
+
+    @classmethod
+    def of(
+        cls, plants: SisoPlant | Sequence[SisoPlant], requirements: Requirements, evaluation: Evaluation, tuning: Tuning
+    ) -> "SearchSpace":
+        """The search space of a loop on a plant or on a set of plants (sharing the control sign)."""
+        plants = [plants] if isinstance(plants, SisoPlant) else list(plants)
+        signs = {p.high_frequency_sign() for p in plants}
+        if len(signs) != 1:
+            raise ValueError("the plants of one loop must share the control sign")
+        sign = signs.pop()
+        signed = [p.scaled_input(sign) for p in plants]
+        evaluators = [LoopEvaluator(p, requirements, evaluation, tuning.settling_band_guard) for p in signed]
+        seeds = np.concatenate([loop_shaping_seeds(p, tuning) for p in signed])
+        if seeds.size == 0:
+            raise ValueError("no loop-shaping seed has positive gains: widen the seed grids in the tuning settings")
+        logs = np.log(seeds)
+        widen = np.log(tuning.refinement_gain_factor)
+        bounds = np.array(
+            [
+                (logs[:, 0].min() - widen, logs[:, 0].max() + widen),
+                tuple(np.log(tuning.integral_time_s)),
+                (logs[:, 2].min() - widen, logs[:, 2].max() + widen),
+                tuple(np.log(tuning.derivative_filter_time_s)),
+            ]
+        )
+        return cls(sign, signed, WeightSearch(evaluators, tuning), seeds, bounds)
+
+
+@dataclass(frozen=True)
+class GridSearchResult:
+    """Every PID of a log grid over the tuner's box, scored like the tuner scores.
+
+    Attributes
+    ----------
+    candidates : int
+        Feedback designs on the grid.
+    meeting : int
+        How many meet every requirement (worst slack above 0), with their best
+        setpoint weights, on the tuner's tightened settling band.
+    best_worst_slack : float
+        The largest worst slack on the grid.
+    best : ndarray, shape (4,)
+        Its ``[Kp, Ti, Td, Tf]`` [-, s, s, s], control sign taken out.
+    """
+
+    candidates: int
+    meeting: int
+    best_worst_slack: float
+    best: np.ndarray
+
+
+def grid_search(
+    plants: SisoPlant | Sequence[SisoPlant],
+    requirements: Requirements,
+    evaluation: Evaluation,
+    tuning: Tuning,
+    counts: Sequence[int] = (24, 24, 24, 8),
+) -> GridSearchResult:
+    """Exhaustive check of a loop the tuner could not meet: a log grid over its search box.
+
+    Parameters
+    ----------
+    plants, requirements, evaluation, tuning
+        As for :func:`tune`.
+    counts : sequence of 4 int
+        Grid points along ``Kp, Ti, Td, Tf``.
+
+    Returns
+    -------
+    GridSearchResult
+    """
+    space = SearchSpace.of(plants, requirements, evaluation, tuning)
+    axes = [np.exp(np.linspace(low, high, count)) for (low, high), count in zip(space.log_bounds, counts)]
+    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 4)
+    worst = np.concatenate([space.search(grid[i : i + GRID_BATCH])[1] for i in range(0, len(grid), GRID_BATCH)])
+    best = int(np.argmax(worst))
+    return GridSearchResult(len(grid), int(np.count_nonzero(worst > 0.0)), float(worst[best]), grid[best])
+
+
 def tune(
     plants: SisoPlant | Sequence[SisoPlant],
     requirements: Requirements,
@@ -222,32 +330,14 @@ def tune(
         The best design found, whether or not it meets every requirement;
         its metrics are the worst case over the plants.
     """
-    plants = [plants] if isinstance(plants, SisoPlant) else list(plants)
-    signs = {p.high_frequency_sign() for p in plants}
-    if len(signs) != 1:
-        raise ValueError("the plants of one loop must share the control sign")
-    sign = signs.pop()
-    signed = [p.scaled_input(sign) for p in plants]
-    evaluators = [LoopEvaluator(p, requirements, evaluation, tuning.settling_band_guard) for p in signed]
-    search = WeightSearch(evaluators, tuning)
-    seeds = np.concatenate([loop_shaping_seeds(p, tuning) for p in signed])
-    if seeds.size == 0:
-        raise ValueError("no loop-shaping seed has positive gains: widen the seed grids in the tuning settings")
+    space = SearchSpace.of(plants, requirements, evaluation, tuning)
+    sign, signed, search, seeds, bounds = space.sign, space.signed, space.search, space.seeds, space.log_bounds
 
     def worst_slack(coordinates: np.ndarray) -> np.ndarray:
         return search(coordinates)[1]
 
     scores = np.concatenate([worst_slack(seeds[i : i + SEED_BATCH]) for i in range(0, len(seeds), SEED_BATCH)])
     logs = np.log(seeds)
-    widen = np.log(tuning.refinement_gain_factor)
-    bounds = np.array(
-        [
-            (logs[:, 0].min() - widen, logs[:, 0].max() + widen),
-            tuple(np.log(tuning.integral_time_s)),
-            (logs[:, 2].min() - widen, logs[:, 2].max() + widen),
-            tuple(np.log(tuning.derivative_filter_time_s)),
-        ]
-    )
     population = logs[np.argsort(scores)[::-1][: tuning.population]]
     rng = np.random.default_rng(EVOLUTION_SEED)
     missing = max(POPULATION_MINIMUM - len(population), 0)
