@@ -11,7 +11,8 @@ Regeneration (paper section 4, DESIGN.md "Control design"):
    python-control (:mod:`.verification`): the stored metrics and verdict are
    python-control's;
 4. write one table per configuration (:mod:`.tables`) and print the
-   slot-by-requirement table.
+   slot-by-requirement table, with the plant limit (:mod:`.limits`) behind
+   every loop that misses.
 
 Loops are tuned in parallel worker processes (BLAS pinned to one thread per
 process) with a progress bar. ``--check`` only compares the input digests of
@@ -389,10 +390,11 @@ def print_table(table: GainTable, stream=sys.stdout) -> None:
         low, high = (round(h / 1e3, 2) + 0.0 for h in (slot.altitude_low_m, slot.altitude_high_m))
         print(f"{slot.index:>4} {low:5.2f}-{high:5.2f} | " + " | ".join(cells), file=stream)
     print(f"{met} of {2 * len(table.slots)} loops meet all five requirements", file=stream)
-    limits = [(slot.index, plane, getattr(slot, plane)) for slot in table.slots for plane in PLANES]
-    shown = [(index, plane, r.limit) for index, plane, r in limits if r.status == "not met" and r.limit]
-    for index, plane, limit in shown:
-        print(f"  slot {index} {plane}, plant limit: {limit}", file=stream)
+    for slot in table.slots:
+        for plane in PLANES:
+            record: LoopRecord = getattr(slot, plane)
+            if record.status == "not met" and record.limit:
+                print(f"  slot {slot.index} {plane}, plant limit: {record.limit}", file=stream)
 
 
 def check(stream=sys.stdout, designs_dir: Path = DESIGNS_DIR) -> int:

@@ -4,9 +4,11 @@ A table holds, for every altitude slot, the slot bounds, its representative
 point on the reference trajectory (time, guidance state and thrust vector, so
 the plants can be rebuilt from the file alone), and for both planes the gains
 and the achieved metrics measured with python-control, with the binding
-requirement and its slack. A slot that misses a requirement is stored with
-``meets_requirements = false``; a slot where the actuator has no authority
-(no plant to design on) is stored without gains.
+requirement and its slack. A loop that misses a requirement is stored with
+``status = "not met"`` and, in ``limit``, the plant limit behind the miss when
+one applies (:mod:`.limits`); a loop whose actuators have no authority (no
+plant to design on) is stored without gains, its ``limit`` the actuators'
+control accelerations against the floor.
 
 The header carries a SHA-256 digest of every input that produced the table
 (:func:`input_digests`). Design files are digested in their parsed form, so
