@@ -273,16 +273,15 @@ class Linearisation:
         slot : SlotLinearisation
         design : {"tvc", "control-moment"}
         """
-        reach = ", ".join(
-            f"{name} {np.degrees(self.control_acceleration(slot, name)):.3g}" for name in DESIGN_ACTUATORS[design]
-        )
+        reach = {name: np.degrees(self.control_acceleration(slot, name)) for name in DESIGN_ACTUATORS[design]}
+        listed = ", ".join(f"{name} {value:.3g}" for name, value in reach.items())
         floor = self.authority.min_control_acceleration_deg_s2
         thrust = float(np.linalg.norm(slot.point.thrust_body_n)) / 1e3
-        tvc = np.degrees(self.control_acceleration(slot, "tvc"))
+        tvc = reach["tvc"]
         # mu_TVC (50) is proportional to the thrust: the thrust at which the TVC reaches the floor
         needed = f"; the TVC reaches it at about {thrust * floor / tvc:.3g} kN" if tvc > 0.0 else ""
         return (
-            f"largest control acceleration |mu| beta_max [deg/s^2]: {reach}; floor {floor:g} "
+            f"largest control acceleration |mu| beta_max [deg/s^2]: {listed}; floor {floor:g} "
             f"(reference thrust {thrust:.3g} kN{needed})"
         )
 

@@ -251,6 +251,10 @@ class SearchSpace:
         )
         return cls(sign, signed, WeightSearch(evaluators, tuning), seeds, bounds)
 
+    def worst_slacks(self, coordinates: np.ndarray, batch: int) -> np.ndarray:
+        """Worst slack of every candidate ``[Kp, Ti, Td, Tf]`` row (M,), scored ``batch`` rows at a time."""
+        return np.concatenate([self.search(coordinates[i : i + batch])[1] for i in range(0, len(coordinates), batch)])
+
 
 @dataclass(frozen=True)
 class GridSearchResult:
@@ -298,7 +302,7 @@ def grid_search(
     space = SearchSpace.of(plants, requirements, evaluation, tuning)
     axes = [np.exp(np.linspace(low, high, count)) for (low, high), count in zip(space.log_bounds, counts)]
     grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 4)
-    worst = np.concatenate([space.search(grid[i : i + GRID_BATCH])[1] for i in range(0, len(grid), GRID_BATCH)])
+    worst = space.worst_slacks(grid, GRID_BATCH)
     best = int(np.argmax(worst))
     return GridSearchResult(len(grid), int(np.count_nonzero(worst > 0.0)), float(worst[best]), grid[best])
 
@@ -336,7 +340,7 @@ def tune(
     def worst_slack(coordinates: np.ndarray) -> np.ndarray:
         return search(coordinates)[1]
 
-    scores = np.concatenate([worst_slack(seeds[i : i + SEED_BATCH]) for i in range(0, len(seeds), SEED_BATCH)])
+    scores = space.worst_slacks(seeds, SEED_BATCH)
     logs = np.log(seeds)
     population = logs[np.argsort(scores)[::-1][: tuning.population]]
     rng = np.random.default_rng(EVOLUTION_SEED)
