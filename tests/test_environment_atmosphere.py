@@ -150,3 +150,20 @@ def test_coarser_table_is_still_within_the_required_accuracy(altitudes):
     reference = ambiance.Atmosphere(altitudes)
     np.testing.assert_allclose(coarse.density(altitudes), reference.density, rtol=1e-4)
     np.testing.assert_allclose(coarse.pressure(altitudes), reference.pressure, rtol=1e-4)
+
+
+def test_properties_located_once_equal_the_single_quantities():
+    dispersed = Atmosphere(density_scale=1.1, pressure_scale=0.95)
+    settings = load_environment().atmosphere
+    grid = np.linspace(settings.min_altitude_m - 800.0, settings.max_altitude_m + 3000.0, 57)
+    values, slopes = dispersed.properties(grid, with_slopes=True)
+    for value, method in zip(values, (dispersed.density, dispersed.pressure, dispersed.speed_of_sound)):
+        np.testing.assert_allclose(value, method(grid), rtol=1e-14, atol=0.0)
+    np.testing.assert_allclose(slopes[0], dispersed.density_derivative(grid), rtol=1e-14, atol=0.0)
+    np.testing.assert_allclose(slopes[1], dispersed.pressure_derivative(grid), rtol=1e-14, atol=0.0)
+    # a^2 = kappa P / rho: d ln a = (d ln P - d ln rho) / 2, whatever the dispersion scales
+    density, pressure, speed_of_sound = values
+    sound_slope = speed_of_sound * (slopes[1] / pressure - slopes[0] / density) / 2
+    np.testing.assert_allclose(slopes[2], sound_slope, rtol=1e-14, atol=0.0)
+    assert slopes[2][0] == 0.0 and slopes[2][-1] == 0.0
+    assert dispersed.properties(grid)[1] is None

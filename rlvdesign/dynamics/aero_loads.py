@@ -236,12 +236,14 @@ def body_coefficients(table: AeroTable, kappa, mach, with_partials: bool = True)
         The table must satisfy :func:`require_axisymmetric_lift`.
     """
     total_angle = np.arccos(np.clip(kappa, -1.0, 1.0))
-    coefficients = table.coefficients(total_angle, mach)
     sine = np.sin(total_angle)
     axial_flow = sine < AXIAL_FLOW_SINE
     safe_sine = np.where(axial_flow, 1.0, sine)
     cosine = np.cos(total_angle)
-    gradients = table.gradients(total_angle, mach) if with_partials or np.any(axial_flow) else None
+    if with_partials or np.any(axial_flow):
+        coefficients, gradients = table.coefficients_and_gradients(total_angle, mach)
+    else:
+        coefficients, gradients = table.coefficients(total_angle, mach), None
     lift_per_sine = coefficients.cl / safe_sine
     if np.any(axial_flow):
         lift_per_sine = np.where(axial_flow, gradients.cl_alpha / cosine, lift_per_sine)

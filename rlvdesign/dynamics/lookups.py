@@ -25,16 +25,10 @@ Provider = Callable[[tuple, bool], tuple[tuple, Any]]
 def _atmosphere(atmosphere) -> Provider:
     def provide(arguments, with_partials):
         (altitude,) = arguments
-        values = (atmosphere.density(altitude), atmosphere.pressure(altitude), atmosphere.speed_of_sound(altitude))
-        if not with_partials:
-            return values, None
-        density, pressure, speed_of_sound = values
-        density_slope = atmosphere.density_derivative(altitude)
-        pressure_slope = atmosphere.pressure_derivative(altitude)
-        # Ideal gas, a^2 = kappa P / rho: d ln a = (d ln P - d ln rho) / 2. The
-        # logarithmic slopes do not depend on the density and pressure scales.
-        sound_slope = speed_of_sound * (pressure_slope / pressure - density_slope / density) / 2
-        return values, ((density_slope,), (pressure_slope,), (sound_slope,))
+        if np.ndim(altitude) == 0 and not with_partials:  # the scalar fast path, plain floats
+            return (atmosphere.density(altitude), atmosphere.pressure(altitude), atmosphere.speed_of_sound(altitude)), None
+        values, slopes = atmosphere.properties(altitude, with_partials)
+        return values, None if slopes is None else tuple((slope,) for slope in slopes)
 
     return provide
 
@@ -42,12 +36,8 @@ def _atmosphere(atmosphere) -> Provider:
 def _mass_properties(mass_properties) -> Provider:
     def provide(arguments, with_partials):
         (mass,) = arguments
-        j_axial, j_transverse = mass_properties.inertia(mass)
-        values = (mass_properties.cg_station(mass), j_axial, j_transverse)
-        if not with_partials:
-            return values, None
-        dj_axial, dj_transverse = mass_properties.inertia_derivative(mass)
-        return values, ((mass_properties.cg_station_derivative(mass),), (dj_axial,), (dj_transverse,))
+        values, derivatives = mass_properties.properties(mass, with_partials)
+        return values, None if derivatives is None else tuple((d,) for d in derivatives)
 
     return provide
 
@@ -72,10 +62,10 @@ def _tail_first_aero(table) -> Provider:
     def provide(arguments, with_partials):
         (mach,) = arguments
         axial, axial_slope = table.tail_first_axial(mach)
-        values = (axial, table.coefficients(math.pi, mach).xcp_m)
         if not with_partials:
-            return values, None
-        return values, ((axial_slope,), (table.gradients(math.pi, mach).xcp_mach,))
+            return (axial, table.coefficients(math.pi, mach).xcp_m), None
+        coefficients, gradients = table.coefficients_and_gradients(math.pi, mach)
+        return (axial, coefficients.xcp_m), ((axial_slope,), (gradients.xcp_mach,))
 
     return provide
 

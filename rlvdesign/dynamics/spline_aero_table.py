@@ -70,6 +70,10 @@ class SplineAeroTable:
         along_mach = tuple(np.where(inside, spline.ev(alpha, mach, dy=1), 0.0) for spline in self._splines)
         return AeroGradients(*along_alpha, *along_mach)
 
+    def coefficients_and_gradients(self, alpha_eff_rad: ArrayLike, mach: ArrayLike) -> tuple[AeroCoefficients, AeroGradients]:
+        """:meth:`coefficients` and :meth:`gradients` together, as the bilinear table offers them."""
+        return self.coefficients(alpha_eff_rad, mach), self.gradients(alpha_eff_rad, mach)
+
     def tail_first_axial(self, mach: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """The table's own ``c_ax(M)`` and slope (already C1; see
         :meth:`rlvdesign.vehicle.aerodynamics.AeroTable.tail_first_axial`)."""

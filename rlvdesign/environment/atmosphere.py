@@ -80,9 +80,22 @@ class _ExpCubic:
         return self._coefficient_list[i], x - self._node_list[i]
 
     def _locate_array(self, h: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        index, offset = self.interval(h)
+        return self.coefficients_at(index), offset
+
+    def interval(self, h: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Interval index of every altitude (clamped to the nodes) and the distance into it [m]."""
         x = np.clip(h, self._low, self._high)
         i = np.clip(np.searchsorted(self._nodes, x, side="right") - 1, 0, self._last)
-        return np.moveaxis(self._coefficients[i], -1, 0), x - self._nodes[i]
+        return i, x - self._nodes[i]
+
+    def coefficients_at(self, index: np.ndarray) -> np.ndarray:
+        """The four cubic coefficients of the intervals ``index``, shape (4, ...)."""
+        return np.moveaxis(self._coefficients[index], -1, 0)
+
+    def covers(self, h: np.ndarray) -> np.ndarray:
+        """Whether each altitude lies within the nodes (where the slope is not held at 0)."""
+        return (h >= self._low) & (h <= self._high)
 
     def value(self, h):
         """``exp(p(h))`` for a scalar or an array of altitudes [m]."""
@@ -99,8 +112,7 @@ class _ExpCubic:
             return math.exp(_cubic(*located)) * _cubic_slope(*located)
         h = np.asarray(h, dtype=float)
         located = self._locate_array(h)
-        inside = (h >= self._low) & (h <= self._high)
-        return np.where(inside, np.exp(_cubic(*located)) * _cubic_slope(*located), 0.0)
+        return np.where(self.covers(h), np.exp(_cubic(*located)) * _cubic_slope(*located), 0.0)
 
 
 def _cubic(c, s):
@@ -271,3 +283,38 @@ class Atmosphere:
     def pressure_derivative(self, h):
         """d P_amb / dh [Pa/m]; 0 outside the tabulated range."""
         return self.pressure_scale * self._pressure.slope(h)
+
+    def properties(self, h: np.ndarray, with_slopes: bool = False):
+        """Density, pressure and speed of sound on an array of altitudes, located once.
+
+        Parameters
+        ----------
+        h : ndarray
+            Geometric altitudes [m].
+        with_slopes : bool
+            Also return the altitude derivatives.
+
+        Returns
+        -------
+        values : tuple of ndarray
+            rho [kg/m^3], P_amb [Pa], a [m/s], as :meth:`density`, :meth:`pressure`
+            and :meth:`speed_of_sound`.
+        slopes : tuple of ndarray or None
+            d rho/dh [kg/m^4], d P_amb/dh [Pa/m], d a/dh [1/s], zero outside the
+            tabulated range, as the derivative methods; None unless ``with_slopes``.
+        """
+        h = np.asarray(h, dtype=float)
+        index, offset = self._density.interval(h)  # the three tables share their nodes (_standard_tables)
+        density_terms, pressure_terms = self._density.coefficients_at(index), self._pressure.coefficients_at(index)
+        standard_density, standard_pressure = np.exp(_cubic(density_terms, offset)), np.exp(_cubic(pressure_terms, offset))
+        density, pressure = self.density_scale * standard_density, self.pressure_scale * standard_pressure
+        speed_of_sound = np.exp(_cubic(self._speed_of_sound.coefficients_at(index), offset))
+        values = (density, pressure, speed_of_sound)
+        if not with_slopes:
+            return values, None
+        inside = self._density.covers(h)
+        density_slope = self.density_scale * np.where(inside, standard_density * _cubic_slope(density_terms, offset), 0.0)
+        pressure_slope = self.pressure_scale * np.where(inside, standard_pressure * _cubic_slope(pressure_terms, offset), 0.0)
+        # Ideal gas, a^2 = kappa P / rho: d ln a = (d ln P - d ln rho) / 2, free of the dispersion scales.
+        sound_slope = speed_of_sound * (pressure_slope / pressure - density_slope / density) / 2
+        return values, (density_slope, pressure_slope, sound_slope)

@@ -128,6 +128,21 @@ def _locate(axis: np.ndarray, x: ArrayLike) -> _Cells:
     return _Cells(index, fraction, (clamped == x) / width)
 
 
+def _interpolated(a: _Cells, m: _Cells, terms: np.ndarray) -> AeroCoefficients:
+    """Bilinear values from the located cells and their terms (:meth:`AeroTable._terms`)."""
+    ta, tm = a.fraction[..., None], m.fraction[..., None]
+    values = terms[..., 0, :] + ta * terms[..., 1, :] + tm * (terms[..., 2, :] + ta * terms[..., 3, :])
+    return AeroCoefficients(values[..., 0], values[..., 1], values[..., 2])
+
+
+def _interpolated_gradients(a: _Cells, m: _Cells, terms: np.ndarray) -> AeroGradients:
+    """Partial derivatives of :func:`_interpolated` along alpha_eff and Mach."""
+    ta, tm = a.fraction[..., None], m.fraction[..., None]
+    along_alpha = (terms[..., 1, :] + tm * terms[..., 3, :]) * a.slope_factor[..., None]
+    along_mach = (terms[..., 2, :] + ta * terms[..., 3, :]) * m.slope_factor[..., None]
+    return AeroGradients(*np.moveaxis(along_alpha, -1, 0), *np.moveaxis(along_mach, -1, 0))
+
+
 class AeroTable:
     """Drag, lift and centre of pressure vs effective angle of attack and Mach.
 
@@ -263,10 +278,7 @@ class AeroTable:
         AeroCoefficients
             ``(cd, cl, xcp_m)``, each shaped like the broadcast inputs.
         """
-        a, m, terms = self._terms(alpha_eff_rad, mach)
-        ta, tm = a.fraction[..., None], m.fraction[..., None]
-        values = terms[..., 0, :] + ta * terms[..., 1, :] + tm * (terms[..., 2, :] + ta * terms[..., 3, :])
-        return AeroCoefficients(values[..., 0], values[..., 1], values[..., 2])
+        return _interpolated(*self._terms(alpha_eff_rad, mach))
 
     def gradients(self, alpha_eff_rad: ArrayLike, mach: ArrayLike) -> AeroGradients:
         """Partial derivatives of the interpolant of :meth:`coefficients`.
@@ -287,11 +299,12 @@ class AeroTable:
         AeroGradients
             Derivatives w.r.t. alpha_eff [per rad] and Mach [per unit Mach].
         """
-        a, m, terms = self._terms(alpha_eff_rad, mach)
-        ta, tm = a.fraction[..., None], m.fraction[..., None]
-        along_alpha = (terms[..., 1, :] + tm * terms[..., 3, :]) * a.slope_factor[..., None]
-        along_mach = (terms[..., 2, :] + ta * terms[..., 3, :]) * m.slope_factor[..., None]
-        return AeroGradients(*np.moveaxis(along_alpha, -1, 0), *np.moveaxis(along_mach, -1, 0))
+        return _interpolated_gradients(*self._terms(alpha_eff_rad, mach))
+
+    def coefficients_and_gradients(self, alpha_eff_rad: ArrayLike, mach: ArrayLike) -> tuple[AeroCoefficients, AeroGradients]:
+        """:meth:`coefficients` and :meth:`gradients` at the same points, the grid cells located once."""
+        located = self._terms(alpha_eff_rad, mach)
+        return _interpolated(*located), _interpolated_gradients(*located)
 
     def tail_first_axial(self, mach: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """Spherical-model axial coefficient c_ax(M) = C_D(alpha = pi, M) and its slope.

@@ -193,13 +193,11 @@ class MassProperties:
 
     def cg_station(self, mass_kg):
         """Station of the centre of gravity x_CG(m) [m] from the base."""
-        m, _, first, *_ = self._moments(mass_kg)
-        return (first / m)[()]
+        return self.properties(mass_kg)[0][0]
 
     def cg_station_derivative(self, mass_kg):
         """d x_CG / d m [m/kg]; zero where the mass is clamped."""
-        m, inside, first, _, first_rate, _ = self._moments(mass_kg)
-        return np.where(inside, (first_rate - first / m) / m, 0.0)[()]
+        return self.properties(mass_kg, with_derivatives=True)[1][0]
 
     def inertia(self, mass_kg):
         """Principal moments of inertia about the centre of gravity.
@@ -210,10 +208,7 @@ class MassProperties:
             Axial (roll) and transverse (pitch/yaw) moments of inertia [kg m^2],
             times ``inertia_scale``.
         """
-        m, _, first, second, *_ = self._moments(mass_kg)
-        axial = np.full_like(m, self._axial_inertia)
-        transverse = second - first**2 / m
-        return (self.inertia_scale * axial)[()], (self.inertia_scale * transverse)[()]
+        return self.properties(mass_kg)[0][1:]
 
     def inertia_derivative(self, mass_kg):
         """Mass derivatives of the principal moments of inertia.
@@ -224,8 +219,36 @@ class MassProperties:
             [kg m^2 / kg = m^2], times ``inertia_scale``; zero where the mass is
             clamped. J_A (shell only) does not change with mass.
         """
-        m, inside, first, _, first_rate, second_rate = self._moments(mass_kg)
+        return self.properties(mass_kg, with_derivatives=True)[1][1:]
+
+    def properties(self, mass_kg, with_derivatives: bool = False):
+        """x_CG, J_A and J_N (and their mass derivatives) from one evaluation of the moments.
+
+        Parameters
+        ----------
+        mass_kg : float or ndarray
+            Vehicle mass m [kg].
+        with_derivatives : bool
+            Also return d/dm of the three.
+
+        Returns
+        -------
+        values : tuple
+            x_CG [m], J_A [kg m^2], J_N [kg m^2], as :meth:`cg_station` and :meth:`inertia`.
+        derivatives : tuple or None
+            d x_CG/dm [m/kg], dJ_A/dm [m^2], dJ_N/dm [m^2], as the derivative
+            methods; None unless ``with_derivatives``.
+        """
+        m, inside, first, second, first_rate, second_rate = self._moments(mass_kg)
         cg = first / m
+        values = (cg[()], (self.inertia_scale * np.full_like(m, self._axial_inertia))[()],
+                  (self.inertia_scale * (second - first**2 / m))[()])
+        if not with_derivatives:
+            return values, None
         transverse_rate = second_rate - 2.0 * cg * first_rate + cg**2
-        axial_rate = np.zeros_like(m)
-        return axial_rate[()], (self.inertia_scale * np.where(inside, transverse_rate, 0.0))[()]
+        derivatives = (
+            np.where(inside, (first_rate - cg) / m, 0.0)[()],
+            np.zeros_like(m)[()],
+            (self.inertia_scale * np.where(inside, transverse_rate, 0.0))[()],
+        )
+        return values, derivatives
