@@ -98,10 +98,6 @@ def test_the_wind_reaches_the_vehicle_in_the_gust_band():
     assert np.all(ds["wind_east"].values[altitude > 7000.0] == 0.0)
 
 
-FINS_MISS_50_M = pytest.mark.xfail(
-    strict=True,
-    reason="fins only: a precise soft landing by the paper's criteria, but 56.3 m from the pad (5.96 m/s), past the 50 m bound",
-)
 REACHABLE = [
     flown("reachable-divert", "tvc", TRUTH_GUIDANCE),
     flown("reachable-divert", "fins", TRUTH_GUIDANCE),
@@ -124,7 +120,7 @@ def test_reachable_divert_is_a_precise_soft_landing(scenario, actuation, guidanc
     "scenario, actuation, guidance",
     [
         flown("reachable-divert", "tvc", TRUTH_GUIDANCE),
-        flown("reachable-divert", "fins", TRUTH_GUIDANCE, FINS_MISS_50_M),
+        flown("reachable-divert", "fins", TRUTH_GUIDANCE),
         flown("reachable-divert", "tvc+fins", TRUTH_GUIDANCE),
     ],
 )
@@ -134,30 +130,32 @@ def test_reachable_divert_beats_table_5(scenario, actuation, guidance):
     assert_precise_soft_landing(summary, NOMINAL_DOWNRANGE_LIMIT_M[actuation])
 
 
-@pytest.mark.xfail(
+TOUCHDOWN_RATE_ABOVE_2_DEG_S = pytest.mark.xfail(
     strict=True,
     reason=(
-        "body rate at touchdown 2.14 deg/s (tvc, tilt 0.20 deg) and 4.68 deg/s (tvc+fins, tilt 1.04 deg): the "
-        "last reference still corrects the lateral position at low thrust, where the gimbal authority is small"
+        "tvc+fins: body rate at touchdown 8.78 deg/s (tilt 0.21 deg): the last reference still corrects the "
+        "lateral position at low thrust, where the gimbal authority is small"
     ),
-)
-@pytest.mark.parametrize("scenario, actuation, guidance", [flown("reachable-divert", a, TRUTH_GUIDANCE) for a in ("tvc", "tvc+fins")])
-def test_reachable_divert_touches_down_upright_and_still(scenario, actuation, guidance):
-    summary = flight(scenario, actuation, guidance).summary
-    assert summary.tilt_deg < 2.0
-    assert summary.angular_rate_deg_s < 2.0
-
-
-TOUCHDOWN_SPEED_BELOW_WINDOW = pytest.mark.xfail(
-    strict=True,
-    reason="case 1 lands 3.8 m from the pad but at 3.57 m/s, 1.43 m/s below the 5 m/s target (the window is +-1 m/s)",
 )
 
 
 @pytest.mark.parametrize(
     "scenario, actuation, guidance",
     [
-        flown("reachable-wind-case-1", "tvc+fins", TRUTH_GUIDANCE, TOUCHDOWN_SPEED_BELOW_WINDOW),
+        flown("reachable-divert", "tvc", TRUTH_GUIDANCE),
+        flown("reachable-divert", "tvc+fins", TRUTH_GUIDANCE, TOUCHDOWN_RATE_ABOVE_2_DEG_S),
+    ],
+)
+def test_reachable_divert_touches_down_upright_and_still(scenario, actuation, guidance):
+    summary = flight(scenario, actuation, guidance).summary
+    assert summary.tilt_deg < 2.0
+    assert summary.angular_rate_deg_s < 2.0
+
+
+@pytest.mark.parametrize(
+    "scenario, actuation, guidance",
+    [
+        flown("reachable-wind-case-1", "tvc+fins", TRUTH_GUIDANCE),
         flown("reachable-wind-case-2", "tvc+fins", TRUTH_GUIDANCE),
         flown("reachable-wind-case-3", "tvc+fins", TRUTH_GUIDANCE),
     ],
