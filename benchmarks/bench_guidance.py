@@ -148,7 +148,8 @@ def _campaign(settings, vehicle, scenario) -> None:
     for seed, result in failures:
         print(
             f"  seed {seed:3d}: feasible {result.feasible} (first at {result.first_feasible_iteration}), "
-            f"converged {result.converged}, {result.iterations} iterations: {result.reason}",
+            f"converged {result.converged}, {result.iterations} iterations, m_f {result.final_mass_kg:.0f} kg, "
+            f"first guess {result.initialisation}: {result.reason}",
             flush=True,
         )
 

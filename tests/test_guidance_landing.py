@@ -5,6 +5,8 @@ from __future__ import annotations
 import dataclasses
 import json
 
+import re
+
 import numpy as np
 import pytest
 
@@ -173,6 +175,15 @@ def test_nominal_solution_meets_the_acceptance(nominal):
     assert nominal.final_mass_kg > VEHICLE.mass.dry_mass_kg
     np.testing.assert_allclose(nominal.states[-1, 1:4], SCENARIO.target.position_m, atol=1e-3)
     np.testing.assert_allclose(nominal.states[-1, 4:7], SCENARIO.target.velocity_m_s, atol=1e-4)
+
+
+def test_first_guess_reports_the_propellant_the_point_mass_solution_leaves(nominal):
+    """The label of the 3-DoF first guess gives its final mass: above the 6-DoF optimum's on the
+    nominal (no attitude dynamics, no aerodynamic moment to trim) and below the initial mass."""
+    match = re.fullmatch(r"point-mass \((\d+) iterations, feasible, m_f (\d+) kg\)", nominal.initialisation)
+    assert match, nominal.initialisation
+    assert int(match.group(1)) <= SETTINGS.point_mass.max_iterations
+    assert nominal.final_mass_kg < float(match.group(2)) < initial_state(SCENARIO)[0]
 
 
 def test_reference_lookup_interpolates_linearly_and_holds_at_the_ends(nominal):

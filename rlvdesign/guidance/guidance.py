@@ -104,7 +104,9 @@ class Guidance:
 
         ``initialisation = "straight-line"``: the paper's eq. (20).
         ``"point-mass"``: the 3-DoF point-mass problem solved by SCvx from its own
-        straight line, lifted to 6-DoF (:mod:`.point_mass`).
+        straight line, lifted to 6-DoF (:mod:`.point_mass`); the label gives its
+        iterations, verdict and final mass [kg], the propellant the 3-DoF solution
+        leaves (the 6-DoF nominal costs ~1.3 t more).
         """
         line = straight_line(problem, self.settings.nodes, self.settings.initial_time_of_flight_s, self.dry_mass_kg)
         if self.settings.initialisation == "straight-line":
@@ -114,7 +116,9 @@ class Guidance:
         algorithm = dataclasses.replace(self.settings.scvx, discretisation="foh", max_substep_s=options.max_substep_s)
         guess = Trajectory(line.states[:, :N_POINT_MASS], line.controls, line.time_of_flight_s)
         outcome = solve_scvx(point_mass, guess, algorithm, options.max_iterations, self.tolerances(problem), self.backend)
-        label = f"point-mass ({outcome.iterations} iterations, {'feasible' if outcome.feasible else 'not feasible'})"
+        verdict = "feasible" if outcome.feasible else "not feasible"
+        final_mass_kg = outcome.trajectory.states[-1, MASS]
+        label = f"point-mass ({outcome.iterations} iterations, {verdict}, m_f {final_mass_kg:.0f} kg)"
         return lift(outcome.trajectory, problem, options), label
 
     def solve(
