@@ -239,9 +239,7 @@ class ControlDesignModel:
         )
         flow = air_data(state[..., 1:4] - wind_body)
         dynamic_pressure = 0.5 * self.models.atmosphere.density(np.asarray(point.altitude_m, dtype=float)) * flow.airspeed**2
-        mass_properties = self.models.mass_properties
-        x_cg = mass_properties.cg_station(mass)
-        _, j_transverse = mass_properties.inertia(mass)
+        (x_cg, _, j_transverse), _ = self.models.mass_properties.properties(mass)
         vehicle = self.models.vehicle
         mu_tvc = tvc_effectiveness(np.asarray(point.thrust_n, dtype=float), x_cg, j_transverse, vehicle.tvc)
         mu_fin = fin_effectiveness(flow.alpha, flow.beta, dynamic_pressure, x_cg, j_transverse, vehicle.fins)

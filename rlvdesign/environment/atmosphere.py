@@ -79,29 +79,28 @@ class _ExpCubic:
         i = min(bisect_right(self._node_list, x) - 1, self._last)
         return self._coefficient_list[i], x - self._node_list[i]
 
-    def _locate_array(self, h: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        index, offset = self.interval(h)
-        return self.coefficients_at(index), offset
-
-    def interval(self, h: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Interval index of every altitude (clamped to the nodes) and the distance into it [m]."""
+    def interval(self, h: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Where an array of altitudes falls: interval index (clamped to the nodes), the distance
+        into it [m], and whether the altitude lies within the nodes (the slope is 0 outside)."""
         x = np.clip(h, self._low, self._high)
         i = np.clip(np.searchsorted(self._nodes, x, side="right") - 1, 0, self._last)
-        return i, x - self._nodes[i]
+        return i, x - self._nodes[i], (h >= self._low) & (h <= self._high)
 
-    def coefficients_at(self, index: np.ndarray) -> np.ndarray:
-        """The four cubic coefficients of the intervals ``index``, shape (4, ...)."""
-        return np.moveaxis(self._coefficients[index], -1, 0)
-
-    def covers(self, h: np.ndarray) -> np.ndarray:
-        """Whether each altitude lies within the nodes (where the slope is not held at 0)."""
-        return (h >= self._low) & (h <= self._high)
+    def at(self, located: tuple[np.ndarray, np.ndarray, np.ndarray], with_slope: bool):
+        """``exp(p)`` and, when asked, its slope [per m] at altitudes located by :meth:`interval`
+        (of this table or of one on the same nodes); the slope is None otherwise."""
+        index, offset, inside = located
+        coefficients = np.moveaxis(self._coefficients[index], -1, 0)
+        value = np.exp(_cubic(coefficients, offset))
+        if not with_slope:
+            return value, None
+        return value, np.where(inside, value * _cubic_slope(coefficients, offset), 0.0)
 
     def value(self, h):
         """``exp(p(h))`` for a scalar or an array of altitudes [m]."""
         if isinstance(h, (float, int)):
             return math.exp(_cubic(*self._locate(h)))
-        return np.exp(_cubic(*self._locate_array(np.asarray(h, dtype=float))))
+        return self.at(self.interval(np.asarray(h, dtype=float)), with_slope=False)[0]
 
     def slope(self, h):
         """``d exp(p(h)) / dh`` [per m], zero outside the nodes."""
@@ -110,9 +109,7 @@ class _ExpCubic:
                 return 0.0
             located = self._locate(h)
             return math.exp(_cubic(*located)) * _cubic_slope(*located)
-        h = np.asarray(h, dtype=float)
-        located = self._locate_array(h)
-        return np.where(self.covers(h), np.exp(_cubic(*located)) * _cubic_slope(*located), 0.0)
+        return self.at(self.interval(np.asarray(h, dtype=float)), with_slope=True)[1]
 
 
 def _cubic(c, s):
@@ -303,18 +300,14 @@ class Atmosphere:
             d rho/dh [kg/m^4], d P_amb/dh [Pa/m], d a/dh [1/s], zero outside the
             tabulated range, as the derivative methods; None unless ``with_slopes``.
         """
-        h = np.asarray(h, dtype=float)
-        index, offset = self._density.interval(h)  # the three tables share their nodes (_standard_tables)
-        density_terms, pressure_terms = self._density.coefficients_at(index), self._pressure.coefficients_at(index)
-        standard_density, standard_pressure = np.exp(_cubic(density_terms, offset)), np.exp(_cubic(pressure_terms, offset))
+        located = self._density.interval(np.asarray(h, dtype=float))  # the three tables share their nodes
+        standard_density, density_slope = self._density.at(located, with_slopes)
+        standard_pressure, pressure_slope = self._pressure.at(located, with_slopes)
         density, pressure = self.density_scale * standard_density, self.pressure_scale * standard_pressure
-        speed_of_sound = np.exp(_cubic(self._speed_of_sound.coefficients_at(index), offset))
-        values = (density, pressure, speed_of_sound)
+        values = (density, pressure, self._speed_of_sound.at(located, with_slope=False)[0])
         if not with_slopes:
             return values, None
-        inside = self._density.covers(h)
-        density_slope = self.density_scale * np.where(inside, standard_density * _cubic_slope(density_terms, offset), 0.0)
-        pressure_slope = self.pressure_scale * np.where(inside, standard_pressure * _cubic_slope(pressure_terms, offset), 0.0)
+        density_slope, pressure_slope = self.density_scale * density_slope, self.pressure_scale * pressure_slope
         # Ideal gas, a^2 = kappa P / rho: d ln a = (d ln P - d ln rho) / 2, free of the dispersion scales.
-        sound_slope = speed_of_sound * (pressure_slope / pressure - density_slope / density) / 2
+        sound_slope = values[2] * (pressure_slope / pressure - density_slope / density) / 2
         return values, (density_slope, pressure_slope, sound_slope)

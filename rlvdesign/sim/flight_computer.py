@@ -80,7 +80,7 @@ class FlightComputer:
     atmosphere
         ``density(h)`` and ``speed_of_sound(h)`` (the flight's, possibly dispersed).
     mass_properties
-        ``cg_station(m)`` and ``inertia(m)``.
+        ``properties(m)`` (x_CG, J_A, J_N: :class:`~rlvdesign.vehicle.mass_properties.MassProperties`).
     vertical_gains : tuple of 2 floats, optional
         ``(k_v [1/s], k_h [1/s^2])`` of the thrust correction
         ``m (k_v (v_up,ref - v_up) + k_h (h_ref - h)) / cos(tilt)`` [N].
@@ -133,8 +133,8 @@ class FlightComputer:
         v_air_body = dcm @ (state[VELOCITY] - wind_m_s)
         airspeed, _, alpha, beta = (float(value) for value in flow_angles(*v_air_body))
         dynamic_pressure = 0.5 * self.atmosphere.density(altitude) * airspeed * airspeed
-        x_cg = float(self.mass_properties.cg_station(float(state[MASS])))
-        _, j_transverse = self.mass_properties.inertia(float(state[MASS]))
+        (x_cg, _, j_transverse), _ = self.mass_properties.properties(float(state[MASS]))
+        x_cg = float(x_cg)
         mu_tvc = tvc_effectiveness(thrust_command, x_cg, float(j_transverse), self.vehicle.tvc)
         mu_fin = float(fin_effectiveness(alpha, beta, dynamic_pressure, x_cg, float(j_transverse), self.vehicle.fins))
         references = (float(reference[ReferenceTrack.THETA]), float(reference[ReferenceTrack.PSI]))
