@@ -12,7 +12,9 @@ on the reachable divert: table aerodynamics and fins, homotopy, descent corridor
 solve line and split with each candidate of Clarabel settings (``[scvx.solver]``): the
 solver's share and the solution it lands on (m_f, t_f) side by side. Then the robustness
 campaign of ``[robustness]`` in ``guidance.toml`` at the design file's K:
-both rates and every failure with its seed and reason.
+both rates (and how many cases needed a fallback lift), every case a fallback
+lift rescued, and every failure with its seed and reason. Solver times include
+the first call's initialisation (point-mass solve, lifts given up on, homotopy).
 
 Run with ``python -m benchmarks guidance`` (or ``make bench``). Pass
 ``GUIDANCE_BENCH_CASES=N`` in the environment to run the first N cases only.
@@ -125,8 +127,8 @@ def _solver_candidates(vehicle) -> None:
 def _campaign(settings, vehicle, scenario) -> None:
     dispersions = load_dispersions()
     cases = int(os.environ.get("GUIDANCE_BENCH_CASES", settings.robustness.cases))
-    feasible = converged = 0
-    failures = []
+    feasible = first_lift = converged = 0
+    failures, fallbacks = [], []
     walls = []
     for seed in range(cases):
         start = dispersed_start(seed, scenario, settings, dispersions)
@@ -136,19 +138,31 @@ def _campaign(settings, vehicle, scenario) -> None:
             result.first_feasible_iteration <= FEASIBLE_WITHIN
         )
         feasible += on_time
+        first_lift += on_time and result.attempts == 1
         converged += result.converged
         if not (on_time and result.converged):
             failures.append((seed, result))
+        elif result.attempts > 1:
+            fallbacks.append((seed, result))
     print(
         f"robustness, K = {settings.nodes}, {cases} seeded cases: feasible within {FEASIBLE_WITHIN} iterations "
-        f"{100.0 * feasible / cases:.1f} %, converged within i_max = {settings.max_iterations} "
-        f"{100.0 * converged / cases:.1f} %; wall per case median {np.median(walls):.2f} s, max {np.max(walls):.2f} s",
+        f"{100.0 * feasible / cases:.1f} % ({100.0 * first_lift / cases:.1f} % from the first lift, the rest "
+        f"after lifts given up at iteration {settings.point_mass.fallback_after}), converged within "
+        f"i_max = {settings.max_iterations} {100.0 * converged / cases:.1f} %; wall per case median "
+        f"{np.median(walls):.2f} s, max {np.max(walls):.2f} s",
         flush=True,
     )
+    for seed, result in fallbacks:
+        print(
+            f"  seed {seed:3d}: passed from lift {result.attempts} after {len(result.initialisation_history)} "
+            f"earlier subproblems, {result.wall_time_s:.2f} s: {result.initialisation}",
+            flush=True,
+        )
     for seed, result in failures:
         print(
             f"  seed {seed:3d}: feasible {result.feasible} (first at {result.first_feasible_iteration}), "
-            f"converged {result.converged}, {result.iterations} iterations, m_f {result.final_mass_kg:.0f} kg, "
+            f"converged {result.converged}, {result.iterations} iterations of lift {result.attempts}, "
+            f"m_f {result.final_mass_kg:.0f} kg, "
             f"first guess {result.initialisation}: {result.reason}",
             flush=True,
         )

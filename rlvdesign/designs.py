@@ -356,6 +356,14 @@ class PointMassInitialisation:
     max_iterations: int = quantity(low=1, high=1000)
     max_substep_s: float = quantity(low=1e-3, high=100.0, doc="RK4 substep: no attitude modes, so longer")
     align_thrust_above_n: float = quantity(low=0.0, low_open=True, high=1e8, doc="thrust above the floor from which the lifted body axis follows the thrust")
+    fallback_align_thrust_above_n: tuple[float, ...] = quantity(
+        low=0.0,
+        low_open=True,
+        high=1e8,
+        default=(),
+        doc="further lifts of the same 3-DoF solution, tried in turn when the 6-DoF solve from the one before is not feasible by fallback_after",
+    )
+    fallback_after: int = quantity(low=1, high=1000, default=15, doc="iterations a lift gets to become feasible before the next is tried")
 
 
 @dataclass(frozen=True)

@@ -97,3 +97,21 @@ def test_an_unknown_configuration_is_refused_before_anything_is_written(copy):
     with pytest.raises(ValueError, match=r"unknown design configurations \['tvc\+fins'\]; control\.toml designs tvc, control-moment"):
         regenerate(1, progress=False, stream=io.StringIO(), designs_dir=copy, configurations=("tvc", "tvc+fins"))
     assert not (copy / "gains").exists()
+
+
+@pytest.mark.slow
+def test_a_guidance_setting_the_reference_does_not_use_keeps_the_designs(copy):
+    """Only the [robustness] campaign size changes: the reference solves byte for byte as before,
+    so the tables keep every slot and take the new digests; a copy is current again."""
+    before = {name: load_gain_table(copy / "gains" / name) for name in ("tvc.toml", "control-moment.toml")}
+    substitute(copy / "guidance.toml", "cases = 200", "cases = 100")
+    assert check(io.StringIO(), designs_dir=copy) == 1
+
+    run = regenerate(1, progress=False, stream=io.StringIO(), designs_dir=copy)
+
+    assert run.outcomes == []  # no loop tuned
+    for name, table in before.items():
+        kept = load_gain_table(copy / "gains" / name)
+        assert kept.slots == table.slots
+        assert kept.inputs.guidance != table.inputs.guidance and kept.inputs.reference == table.inputs.reference
+    assert check(io.StringIO(), designs_dir=copy) == 0

@@ -365,6 +365,22 @@ def test_scvx_finds_the_closed_form_fuel_optimal_vertical_landing():
     assert out.assessment.max_constraint_violation < SETTINGS.feasibility.constraint
 
 
+def test_a_feasibility_deadline_gives_up_a_run_not_feasible_by_then():
+    problem = VerticalLanding()
+    guess = problem.guess(30, 30.0)
+    full = solve_scvx(problem, guess, SETTINGS.scvx, SETTINGS.max_iterations, tolerances(problem))
+    assert full.first_feasible_iteration > 1
+    cut = solve_scvx(problem, guess, SETTINGS.scvx, SETTINGS.max_iterations, tolerances(problem), feasible_by=1)
+    assert cut.iterations == 1 and not cut.feasible and not cut.converged
+    assert "not feasible by iteration 1" in cut.reason
+    # a deadline the run meets changes nothing
+    late = solve_scvx(
+        problem, guess, SETTINGS.scvx, SETTINGS.max_iterations, tolerances(problem), feasible_by=full.first_feasible_iteration
+    )
+    assert late.iterations == full.iterations
+    np.testing.assert_array_equal(late.trajectory.states, full.trajectory.states)
+
+
 def test_soft_trust_region_alone_creeps():
     """The paper's soft trust region (w_Delta = 1, every step taken) crawls far from the optimum."""
     problem = VerticalLanding()

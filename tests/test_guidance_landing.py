@@ -244,6 +244,33 @@ def test_unreachable_target_is_reported_infeasible_with_a_reason():
     assert not update.feasible and update.failure and not update.stale
 
 
+def test_a_lift_not_feasible_by_fallback_after_gives_way_to_the_next():
+    """Injected solver failures through the first lift's first two iterations: the fallback lift
+    of the same 3-DoF solution (here the design file's own lift again) is solved instead, and
+    the call counts what it spent."""
+    options = SETTINGS.point_mass
+    fallback = dataclasses.replace(options, fallback_after=2, fallback_align_thrust_above_n=(options.align_thrust_above_n,))
+    settings = dataclasses.replace(SETTINGS, point_mass=fallback)
+    failures = {"left": 2}
+
+    def first_lift_fails(sub):
+        if sub.reference_states.shape[1] == 14 and failures["left"]:
+            failures["left"] -= 1
+            return SubproblemSolution.unsolved(sub, "NumericalError", 0.0)
+        return clarabel_assembly.solve(sub)
+
+    guidance = guidance_for(VEHICLE, SCENARIO, settings, backend=first_lift_fails)
+    result = guidance.solve(0.0, initial_state(SCENARIO), attitude_fixed=False)
+    fallback_kn = settings.point_mass.fallback_align_thrust_above_n[0] / 1e3
+    assert result.feasible, result.reason
+    assert result.attempts == 2
+    assert f"lifted at {fallback_kn:g} kN" in result.initialisation
+    given_up = [it for it in result.initialisation_history if it.status == "NumericalError"]
+    assert len(given_up) == 2
+    assert all(it.status != "NumericalError" for it in result.history)
+    assert result.solver_time_s > sum(it.solver_time_s for it in result.history)
+
+
 def test_injected_solver_failure_returns_the_previous_reference(nominal):
     calls = {"count": 0}
 

@@ -19,6 +19,12 @@ process) with a progress bar. ``--check`` only compares the input digests of
 the committed tables with the current inputs (no guidance solve, no tuning)
 and exits 1 naming every stale table and changed input.
 
+A table whose only changed input is ``guidance.toml``, while the reference
+solved from it is byte for byte the one the table was designed on (a setting
+the nominal first call does not use), keeps its designs: the loops depend on
+the guidance settings through the reference alone, so only its digests are
+renewed. ``--redesign`` tunes every loop regardless.
+
 :func:`regenerate` and :func:`check` read the design files of ``designs/`` by
 default; ``designs_dir`` points them at a copy (a vehicle of one's own), whose
 tables and reference then go to its ``gains/`` folder. The atmosphere and the
@@ -30,6 +36,7 @@ shipped ``environment.toml`` and ``designs/`` + ``[aero] table``.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import sys
 import time
@@ -291,7 +298,7 @@ class Regeneration:
     tables : dict
         Gain table of each design.
     outcomes : list of LoopOutcome
-        Every loop, with its CPU time.
+        Every loop tuned by this run, with its CPU time.
     reference_time_s : float
         Wall time of the reference solve [s].
     """
@@ -308,6 +315,7 @@ def regenerate(
     output_dir: Path | None = None,
     designs_dir: Path = DESIGNS_DIR,
     configurations: Collection[str] | None = None,
+    redesign: bool = False,
 ) -> Regeneration:
     """Solve the reference, design every loop, write the tables.
 
@@ -327,6 +335,9 @@ def regenerate(
     configurations : collection of str, optional
         Design configurations to regenerate (``"tvc"``, ``"control-moment"``);
         default all. The others' tables are left as they are.
+    redesign : bool
+        Tune every loop even when a table's designs stand (only the
+        guidance settings changed and the reference is the same).
     """
     from ..dynamics.control_design import ControlDesignModel
     from ..dynamics.physical_models import PhysicalModels
@@ -346,14 +357,24 @@ def regenerate(
     output_dir.mkdir(parents=True, exist_ok=True)
     reference_path = output_dir / REFERENCE_FILE.name
     reference.write_csv(reference_path)
+    digests = input_digests(input_paths(reference_path, designs_dir))
+    tables = {}
+    for design, file_name in list(files.items()):
+        path = output_dir / file_name
+        if not redesign and path.exists() and changed_inputs((stored := load_gain_table(path)).inputs, digests) == ["guidance"]:
+            tables[design] = dataclasses.replace(stored, inputs=digests)
+            write_gain_table(tables[design], path, TITLES[design])
+            print(f"\n{path}: the guidance settings changed, the reference did not; its designs stand", file=stream)
+            print_table(tables[design], stream)
+            del files[design]
+    if not files:
+        return Regeneration(tables, [], reference_time)
     slots = reference_slots(reference, control.schedule.slot_count)
     model = ControlDesignModel(PhysicalModels.from_designs(vehicle))
     linearisation = Linearisation(model, vehicle, control.authority, control.evaluation.rank_tolerance)
     linearised = [linearisation.linearise(point) for point in design_points(reference, slots)]
     outcomes = run_tasks(loop_tasks(linearised, linearisation, control, files), workers, progress)
     by_loop = {(o.design, o.slot, o.plane): o for o in outcomes}
-    digests = input_digests(input_paths(reference_path, designs_dir))
-    tables = {}
     for design, file_name in files.items():
         rows = tuple(
             slot_record(slot, {plane: by_loop[design, slot.point.index, plane] for plane in PLANES}) for slot in linearised
@@ -439,6 +460,9 @@ def build_parser(parser: argparse.ArgumentParser | None = None) -> argparse.Argu
         "--workers", type=int, default=os.cpu_count() or 1, metavar="N", help="worker processes (default: all cores)"
     )
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.add_argument(
+        "--redesign", action="store_true", help="tune every loop, also where only guidance settings the reference does not use changed"
+    )
     return parser
 
 
@@ -448,7 +472,7 @@ def gains_main(argv: Sequence[str] | None = None) -> int:
     try:
         if args.check:
             return check()
-        regenerate(args.workers, progress=not args.no_progress)
+        regenerate(args.workers, progress=not args.no_progress, redesign=args.redesign)
     except (DesignError, RuntimeError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

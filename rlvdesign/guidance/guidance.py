@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import dataclasses
 import time
-from typing import Callable
+from typing import Callable, NamedTuple
 
 import numpy as np
 
@@ -27,8 +27,17 @@ from .landing import MASS, Atmosphere, BoundaryConditions, LandingProblem
 from .point_mass import N_POINT_MASS, PointMassProblem, lift
 from .problem import Dynamics, Trajectory
 from .result import GuidanceResult
-from .scvx import Assessment, Tolerances, solve_scvx
+from .scvx import Assessment, Iteration, ScvxOutcome, Tolerances, solve_scvx
 from .subproblem import Subproblem, SubproblemSolution
+
+
+class _Run(NamedTuple):
+    """The SCvx run a call returns, and what came before it."""
+
+    outcome: ScvxOutcome
+    initialisation: str  # how its first guess was made
+    spent: tuple[Iteration, ...]  # subproblems solved before it (point mass, lifts given up on, homotopy)
+    attempts: int  # SCvx runs from first guesses: 1 + the lifts given up on
 
 
 class Guidance:
@@ -103,14 +112,21 @@ class Guidance:
         """The initial reference of a call without a previous solution, and how it was made.
 
         ``initialisation = "straight-line"``: the paper's eq. (20).
-        ``"point-mass"``: the 3-DoF point-mass problem solved by SCvx from its own
-        straight line, lifted to 6-DoF (:mod:`.point_mass`); the label gives its
-        iterations, verdict and final mass [kg], the propellant the 3-DoF solution
-        leaves (the 6-DoF nominal costs ~1.3 t more).
+        ``"point-mass"``: the 3-DoF point-mass solution (:meth:`point_mass`) lifted
+        to 6-DoF with ``[point_mass] align_thrust_above_n``.
         """
-        line = straight_line(problem, self.settings.nodes, self.settings.initial_time_of_flight_s, self.dry_mass_kg)
         if self.settings.initialisation == "straight-line":
-            return line, "straight-line"
+            return self._straight_line(problem), "straight-line"
+        outcome, label = self.point_mass(problem)
+        return lift(outcome.trajectory, problem, self.settings.point_mass), label
+
+    def point_mass(self, problem: LandingProblem) -> tuple[ScvxOutcome, str]:
+        """The 3-DoF point-mass problem solved by SCvx from its own straight line (:mod:`.point_mass`).
+
+        The label gives its iterations, verdict and final mass [kg], the
+        propellant the 3-DoF solution leaves (the 6-DoF nominal costs ~1.3 t more).
+        """
+        line = self._straight_line(problem)
         options = self.settings.point_mass
         point_mass = PointMassProblem(problem)
         algorithm = dataclasses.replace(self.settings.scvx, discretisation="foh", max_substep_s=options.max_substep_s)
@@ -118,8 +134,10 @@ class Guidance:
         outcome = solve_scvx(point_mass, guess, algorithm, options.max_iterations, self.tolerances(problem), self.backend)
         verdict = "feasible" if outcome.feasible else "not feasible"
         final_mass_kg = outcome.trajectory.states[-1, MASS]
-        label = f"point-mass ({outcome.iterations} iterations, {verdict}, m_f {final_mass_kg:.0f} kg)"
-        return lift(outcome.trajectory, problem, options), label
+        return outcome, f"point-mass ({outcome.iterations} iterations, {verdict}, m_f {final_mass_kg:.0f} kg)"
+
+    def _straight_line(self, problem: LandingProblem) -> Trajectory:
+        return straight_line(problem, self.settings.nodes, self.settings.initial_time_of_flight_s, self.dry_mass_kg)
 
     def solve(
         self,
@@ -147,13 +165,13 @@ class Guidance:
         start = time.perf_counter()
         problem = self.problem(state, attitude_fixed)
         if previous is None and self.homotopy_start is not None and self.settings.homotopy_weights:
-            guess, initialisation = self._homotopy(state, attitude_fixed)
+            run = self._homotopy(state, attitude_fixed)
         elif previous is None:
-            guess, initialisation = self.first_guess(problem)
+            run = self._cold(problem)
         else:
             guess = time_shifted(previous.times_s, previous.states, previous.controls, time_s, problem.initial_state, self.settings.nodes)
-            initialisation = "time-shifted"
-        outcome = self._scvx(problem, guess)
+            run = _Run(self._scvx(problem, guess), "time-shifted", (), 1)
+        outcome = run.outcome
         trajectory = outcome.trajectory
         reason = outcome.reason
         if not outcome.feasible:
@@ -169,32 +187,72 @@ class Guidance:
             assessment=outcome.assessment,
             reason=reason,
             first_feasible_iteration=outcome.first_feasible_iteration,
-            initialisation=initialisation,
+            initialisation=run.initialisation,
             wall_time_s=time.perf_counter() - start,
+            initialisation_history=run.spent,
+            attempts=run.attempts,
         )
 
-    def _scvx(self, problem: LandingProblem, guess: Trajectory):
-        return solve_scvx(problem, guess, self.settings.scvx, self.settings.max_iterations, self.tolerances(problem), self.backend)
+    def _scvx(self, problem: LandingProblem, guess: Trajectory, feasible_by: int | None = None) -> ScvxOutcome:
+        return solve_scvx(
+            problem, guess, self.settings.scvx, self.settings.max_iterations, self.tolerances(problem), self.backend, feasible_by
+        )
 
-    def _homotopy(self, state: np.ndarray, attitude_fixed: bool) -> tuple[Trajectory, str]:
-        """The first guess of ``homotopy_start``, carried through the blends below weight 1.
+    def _cold(self, problem: LandingProblem, guess_problem: LandingProblem | None = None) -> _Run:
+        """SCvx from the first guess of ``guess_problem`` (default ``problem``), without a previous solution.
+
+        With ``initialisation = "point-mass"`` the 3-DoF solution is lifted with
+        ``align_thrust_above_n`` first; when SCvx from that lift is not feasible
+        by ``fallback_after`` iterations, each ``fallback_align_thrust_above_n``
+        is lifted and tried in turn (the last one runs to i_max).
+        """
+        guess_problem = problem if guess_problem is None else guess_problem
+        if self.settings.initialisation == "straight-line":
+            return _Run(self._scvx(problem, self._straight_line(guess_problem)), "straight-line", (), 1)
+        options = self.settings.point_mass
+        point_mass, label = self.point_mass(guess_problem)
+        spent = list(point_mass.history)
+        thresholds = (options.align_thrust_above_n, *options.fallback_align_thrust_above_n)
+        for attempt, threshold in enumerate(thresholds):
+            last = attempt == len(thresholds) - 1
+            guess = lift(point_mass.trajectory, guess_problem, dataclasses.replace(options, align_thrust_above_n=threshold))
+            outcome = self._scvx(problem, guess, feasible_by=None if last else options.fallback_after)
+            if outcome.feasible or last:
+                break
+            spent += outcome.history
+        if attempt:
+            given_up = ", ".join(f"{t / 1e3:g}" for t in thresholds[:attempt])
+            label += f", lifted at {threshold / 1e3:g} kN (lifts at {given_up} kN not feasible by iteration {options.fallback_after})"
+        return _Run(outcome, label, tuple(spent), attempt + 1)
+
+    def _homotopy(self, state: np.ndarray, attitude_fixed: bool) -> _Run:
+        """The spherical model's cold solve (``homotopy_start``), carried through the blends to weight 1.
 
         Each step starts from the last feasible solution; a step that is not
         feasible ends the chain, and the final solve (weight 1) starts from
-        what was reached. Returns the guess and how it was made.
+        what was reached (the last iterate of a weight-0 solve that is not
+        feasible). The chain's iterations count as initialisation.
         """
-        guess, label = self.first_guess(self.problem(state, attitude_fixed, self.homotopy_start))
-        steps = [0.0] + [w for w in self.settings.homotopy_weights if w < 1.0]
-        reached = []
-        for weight in steps:
-            model = BlendedDynamics(self.homotopy_start, self.dynamics, weight)
-            outcome = self._scvx(self.problem(state, attitude_fixed, model), guess)
+        start, reached = self.homotopy_start, []
+        cold = self._cold(
+            self.problem(state, attitude_fixed, BlendedDynamics(start, self.dynamics, 0.0)),
+            guess_problem=self.problem(state, attitude_fixed, start),
+        )
+        outcome, spent, guess = cold.outcome, list(cold.spent), cold.outcome.trajectory
+        weights = [w for w in self.settings.homotopy_weights if w < 1.0]
+        for weight in [0.0] + weights:
+            if weight:
+                model = BlendedDynamics(start, self.dynamics, weight)
+                outcome = self._scvx(self.problem(state, attitude_fixed, model), guess)
+            spent += outcome.history
             if not outcome.feasible:
                 reached.append(f"w = {weight:g} not feasible")
                 break
             guess = outcome.trajectory
             reached.append(f"w = {weight:g} in {outcome.iterations} iterations")
-        return guess, f"{label}, homotopy from the spherical model ({'; '.join(reached)})"
+        final = self._scvx(self.problem(state, attitude_fixed), guess)
+        label = f"{cold.initialisation}, homotopy from the spherical model ({'; '.join(reached)})"
+        return _Run(final, label, tuple(spent), cold.attempts)
 
     def update(self, time_s: float, state: np.ndarray) -> GuidanceResult:
         """Closed-loop call: never raises; falls back to the last valid reference.
@@ -239,8 +297,7 @@ class Guidance:
 
     def _unsolved(self, time_s: float, state: np.ndarray) -> GuidanceResult:
         """The initial guess as an unflyable result, when a first call could not even run."""
-        problem = self.problem(state, attitude_fixed=False)
-        guess = straight_line(problem, self.settings.nodes, self.settings.initial_time_of_flight_s, self.dry_mass_kg)
+        guess = self._straight_line(self.problem(state, attitude_fixed=False))
         assessment = Assessment(
             feasible=False,
             virtual_control_norm=float("inf"),

@@ -79,6 +79,8 @@ def summary(
         "final_position_error_m": position_error,
         "final_velocity_error_m_s": velocity_error,
         "initialisation": result.initialisation,
+        "attempts": result.attempts,
+        "initialisation_iterations": len(result.initialisation_history),
         "reason": result.reason,
         "stale": result.stale,
         "failure": result.failure,

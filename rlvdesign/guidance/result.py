@@ -77,7 +77,6 @@ class GuidanceResult:
     first_feasible_iteration : int or None
     initialisation : str
         How the first reference was made (``"straight-line"``, ``"time-shifted"``, ...).
-
     wall_time_s : float
         Whole call [s].
     stale : bool
@@ -85,6 +84,12 @@ class GuidanceResult:
         call that should have replaced it failed.
     failure : str
         Why that call failed (solver status, iteration, ||nu||); empty otherwise.
+    initialisation_history : tuple of Iteration
+        Every subproblem the call solved before the SCvx run of ``history``:
+        the 3-DoF point-mass solve, lifts given up on, homotopy steps.
+    attempts : int
+        SCvx runs from first guesses: 1, plus the lifts of a first call given
+        up on (each after ``[point_mass] fallback_after`` iterations).
     """
 
     start_time_s: float
@@ -101,6 +106,8 @@ class GuidanceResult:
     wall_time_s: float
     stale: bool = False
     failure: str = ""
+    initialisation_history: tuple[Iteration, ...] = ()
+    attempts: int = 1
 
     @property
     def time_to_go_s(self) -> float:
@@ -119,13 +126,13 @@ class GuidanceResult:
 
     @property
     def iterations(self) -> int:
-        """Subproblems solved."""
+        """Subproblems solved by the SCvx run that made this reference."""
         return len(self.history)
 
     @property
     def solver_time_s(self) -> float:
-        """Summed conic-solver time [s]."""
-        return float(sum(it.solver_time_s for it in self.history))
+        """Summed conic-solver time of the whole call, initialisation included [s]."""
+        return float(sum(it.solver_time_s for it in self.initialisation_history + self.history))
 
     @property
     def trajectory(self) -> Trajectory:

@@ -328,6 +328,7 @@ def solve_scvx(
     max_iterations: int,
     tolerances: Tolerances,
     backend: Callable[[Subproblem], SubproblemSolution] | None = None,
+    feasible_by: int | None = None,
 ) -> ScvxOutcome:
     """Run SCvx from ``guess``; stops when the stopping rule holds at a feasible iterate.
 
@@ -344,6 +345,9 @@ def solve_scvx(
     tolerances : Tolerances
     backend : callable, optional
         Subproblem solver; default from ``algorithm.subproblem_backend``.
+    feasible_by : int, optional
+        Give up after this iteration when no iterate has been feasible yet
+        (a caller with another first guess to try); default: run to i_max.
 
     Returns
     -------
@@ -451,6 +455,9 @@ def solve_scvx(
             break
         if ratio_test and radius < algorithm.min_radius:
             reason = f"trust region collapsed below {algorithm.min_radius:g} at iteration {index} (last status {sol.status})"
+            break
+        if feasible_by is not None and first_feasible is None and index >= feasible_by:
+            reason = f"not feasible by iteration {feasible_by}: given up"
             break
     if converged and not assessment.feasible:
         reason = f"reached i_max = {max_iterations} iterations; the stopping rule holds but the iterate is not feasible"
