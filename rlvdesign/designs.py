@@ -314,6 +314,12 @@ class ScvxAlgorithm:
     time_of_flight_tolerance_s: float = quantity(low=0.0, low_open=True, high=100.0)
     step_tolerance: float = quantity(low=0.0, low_open=True, high=1e3, doc="Delta_tol of the paper's rule")
     solver: ConicSolverSettings = quantity(default=ConicSolverSettings(), doc="Clarabel settings of the subproblem solves")
+    warm_reject_ratio: float | None = quantity(
+        low=-1.0,
+        high=1.0,
+        default=None,
+        doc="rho_0 of the calls that start from a previous solution (default: reject_ratio)",
+    )
 
     def validate(self, check: Check) -> None:
         check(
@@ -326,6 +332,17 @@ class ScvxAlgorithm:
             "shrink_ratio",
             "ratio thresholds must satisfy reject_ratio <= shrink_ratio <= grow_ratio",
         )
+        check(
+            self.warm_reject_ratio is None or self.warm_reject_ratio <= self.shrink_ratio,
+            "warm_reject_ratio",
+            f"must not exceed shrink_ratio = {self.shrink_ratio:g}",
+        )
+
+    def warm(self) -> ScvxAlgorithm:
+        """The algorithm of a call that starts from a previous solution."""
+        if self.warm_reject_ratio is None:
+            return self
+        return dataclasses.replace(self, reject_ratio=self.warm_reject_ratio)
 
 
 @dataclass(frozen=True)

@@ -20,7 +20,7 @@ from typing import Callable, NamedTuple
 
 import numpy as np
 
-from ..designs import GuidanceSettings
+from ..designs import GuidanceSettings, ScvxAlgorithm
 from .homotopy import BlendedDynamics
 from .initial_guess import straight_line, time_shifted
 from .landing import MASS, Atmosphere, BoundaryConditions, LandingProblem
@@ -170,7 +170,7 @@ class Guidance:
             run = self._cold(problem)
         else:
             guess = time_shifted(previous.times_s, previous.states, previous.controls, time_s, problem.initial_state, self.settings.nodes)
-            run = _Run(self._scvx(problem, guess), "time-shifted", (), 1)
+            run = _Run(self._scvx(problem, guess, algorithm=self.settings.scvx.warm()), "time-shifted", (), 1)
         outcome = run.outcome
         trajectory = outcome.trajectory
         reason = outcome.reason
@@ -193,10 +193,11 @@ class Guidance:
             attempts=run.attempts,
         )
 
-    def _scvx(self, problem: LandingProblem, guess: Trajectory, feasible_by: int | None = None) -> ScvxOutcome:
-        return solve_scvx(
-            problem, guess, self.settings.scvx, self.settings.max_iterations, self.tolerances(problem), self.backend, feasible_by
-        )
+    def _scvx(
+        self, problem: LandingProblem, guess: Trajectory, feasible_by: int | None = None, algorithm: ScvxAlgorithm | None = None
+    ) -> ScvxOutcome:
+        algorithm = self.settings.scvx if algorithm is None else algorithm
+        return solve_scvx(problem, guess, algorithm, self.settings.max_iterations, self.tolerances(problem), self.backend, feasible_by)
 
     def _cold(self, problem: LandingProblem, guess_problem: LandingProblem | None = None) -> _Run:
         """SCvx from the first guess of ``guess_problem`` (default ``problem``), without a previous solution.
