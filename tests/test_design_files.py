@@ -15,6 +15,7 @@ from rlvdesign.cli import main
 from rlvdesign.design import DESIGNS_DIR, DesignError, load
 from rlvdesign.designs import (
     SCHEMAS,
+    GuidanceSettings,
     Scenario,
     Vehicle,
     check_scenario_fits_vehicle,
@@ -29,6 +30,7 @@ from rlvdesign.designs import (
 SHIPPED = sorted(p for p in DESIGNS_DIR.rglob("*.toml") if "gains" not in p.parts)
 VEHICLE_DOC = tomllib.loads((DESIGNS_DIR / "vehicle.toml").read_text())
 SCENARIO_DOC = tomllib.loads((DESIGNS_DIR / "scenarios" / "nominal.toml").read_text())
+GUIDANCE_DOC = tomllib.loads((DESIGNS_DIR / "guidance.toml").read_text())
 
 
 def _leaf_paths(doc, prefix=()):
@@ -131,6 +133,24 @@ def test_missing_and_unknown_keys(tmp_path):
     doc["engine"]["isp_vac_s"] = 300.0
     with pytest.raises(DesignError, match=r"engine\.isp_vac_s: unknown key"):
         load(Vehicle, tmp_path / "vehicle.toml", data=doc)
+
+
+@pytest.mark.parametrize(
+    "point_mass, key, fragment",
+    [
+        ({"fallback_max_iterations": [40]}, "point_mass.fallback_max_iterations", "one entry per"),
+        ({"fallback_max_iterations": [40.5, 20]}, "point_mass.fallback_max_iterations", "whole numbers"),
+        ({"fallback_align_thrust_above_n": [0.0]}, "point_mass.fallback_align_thrust_above_n", "accepted range"),
+        ({"fallback_after": 0}, "point_mass.fallback_after", "accepted range"),
+    ],
+)
+def test_bad_fallback_first_guesses_name_file_and_key(tmp_path, point_mass, key, fragment):
+    doc = copy.deepcopy(GUIDANCE_DOC)
+    doc["point_mass"].update(point_mass)
+    with pytest.raises(DesignError) as err:
+        load(GuidanceSettings, tmp_path / "guidance.toml", data=doc)
+    assert key in str(err.value) and "guidance.toml" in str(err.value)
+    assert fragment in str(err.value)
 
 
 def test_dry_mass_above_initial_mass_is_rejected(tmp_path):

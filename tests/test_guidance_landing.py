@@ -249,7 +249,13 @@ def test_a_lift_not_feasible_by_fallback_after_gives_way_to_the_next():
     of the same 3-DoF solution (here the design file's own lift again) is solved instead, and
     the call counts what it spent."""
     options = SETTINGS.point_mass
-    fallback = dataclasses.replace(options, fallback_after=2, fallback_align_thrust_above_n=(options.align_thrust_above_n,))
+    fallback = dataclasses.replace(
+        options,
+        fallback_after=2,
+        fallback_align_thrust_above_n=(options.align_thrust_above_n,),
+        fallback_initial_time_of_flight_s=(),
+        fallback_max_iterations=(),
+    )
     settings = dataclasses.replace(SETTINGS, point_mass=fallback)
     failures = {"left": 2}
 
@@ -350,7 +356,7 @@ def test_guide_command_reports_design_file_errors(tmp_path, capsys):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="acceptance not met yet: 18 of the first 20 cases feasible within 15 iterations and converged (measured)", strict=False)
+@pytest.mark.xfail(reason="acceptance not met yet: 19 of the first 20 cases feasible within 15 iterations and converged (seed 12 is one of the 3 in 200 that no first guess makes feasible; measured)", strict=False)
 def test_robustness_subset_meets_the_acceptance_rates():
     """Dispersed starts (+-2 km, +-50 m/s, +-2 % mass, Table 7 model dispersions):
     at least 99 % feasible within 15 iterations and 90 % converged within i_max."""

@@ -120,24 +120,31 @@ class Guidance:
         outcome, label = self.point_mass(problem)
         return lift(outcome.trajectory, problem, self.settings.point_mass), label
 
-    def point_mass(self, problem: LandingProblem) -> tuple[ScvxOutcome, str]:
+    def point_mass(
+        self, problem: LandingProblem, initial_time_of_flight_s: float | None = None, max_iterations: int | None = None
+    ) -> tuple[ScvxOutcome, str]:
         """The 3-DoF point-mass problem solved by SCvx from its own straight line (:mod:`.point_mass`).
 
-        The label gives its iterations, verdict and final mass [kg], the
-        propellant the 3-DoF solution leaves (the 6-DoF nominal costs ~1.3 t more).
+        ``initial_time_of_flight_s`` [s] and ``max_iterations`` default to the
+        design file's t_f^0 and ``[point_mass] max_iterations``. The label gives
+        its iterations, verdict and final mass [kg], the propellant the 3-DoF
+        solution leaves (the 6-DoF nominal costs ~1.3 t more).
         """
-        line = self._straight_line(problem)
         options = self.settings.point_mass
+        line = self._straight_line(problem, initial_time_of_flight_s)
         point_mass = PointMassProblem(problem)
         algorithm = dataclasses.replace(self.settings.scvx, discretisation="foh", max_substep_s=options.max_substep_s)
         guess = Trajectory(line.states[:, :N_POINT_MASS], line.controls, line.time_of_flight_s)
-        outcome = solve_scvx(point_mass, guess, algorithm, options.max_iterations, self.tolerances(problem), self.backend)
+        limit = options.max_iterations if max_iterations is None else max_iterations
+        outcome = solve_scvx(point_mass, guess, algorithm, limit, self.tolerances(problem), self.backend)
         verdict = "feasible" if outcome.feasible else "not feasible"
         final_mass_kg = outcome.trajectory.states[-1, MASS]
         return outcome, f"point-mass ({outcome.iterations} iterations, {verdict}, m_f {final_mass_kg:.0f} kg)"
 
-    def _straight_line(self, problem: LandingProblem) -> Trajectory:
-        return straight_line(problem, self.settings.nodes, self.settings.initial_time_of_flight_s, self.dry_mass_kg)
+    def _straight_line(self, problem: LandingProblem, initial_time_of_flight_s: float | None = None) -> Trajectory:
+        """The paper's guess (20), with t_f^0 from the design file unless given [s]."""
+        tf0 = self.settings.initial_time_of_flight_s if initial_time_of_flight_s is None else initial_time_of_flight_s
+        return straight_line(problem, self.settings.nodes, tf0, self.dry_mass_kg)
 
     def solve(
         self,
@@ -205,25 +212,33 @@ class Guidance:
         With ``initialisation = "point-mass"`` the 3-DoF solution is lifted with
         ``align_thrust_above_n`` first; when SCvx from that lift is not feasible
         by ``fallback_after`` iterations, each ``fallback_align_thrust_above_n``
-        is lifted and tried in turn (the last one runs to i_max).
+        is lifted and tried in turn, then the same lifts of each fallback 3-DoF
+        solve (``fallback_initial_time_of_flight_s``, ``fallback_max_iterations``);
+        the last first guess runs to i_max.
         """
         guess_problem = problem if guess_problem is None else guess_problem
         if self.settings.initialisation == "straight-line":
             return _Run(self._scvx(problem, self._straight_line(guess_problem)), "straight-line", (), 1)
         options = self.settings.point_mass
-        point_mass, label = self.point_mass(guess_problem)
-        spent = list(point_mass.history)
         thresholds = (options.align_thrust_above_n, *options.fallback_align_thrust_above_n)
-        for attempt, threshold in enumerate(thresholds):
-            last = attempt == len(thresholds) - 1
+        guesses = [(solve, threshold) for solve in options.solves(self.settings.initial_time_of_flight_s) for threshold in thresholds]
+        spent, solved = [], {}
+        for attempt, (solve, threshold) in enumerate(guesses):
+            last = attempt == len(guesses) - 1
+            if solve not in solved:
+                solved[solve] = self.point_mass(guess_problem, *solve)
+                spent += solved[solve][0].history
+            point_mass, label = solved[solve]
             guess = lift(point_mass.trajectory, guess_problem, dataclasses.replace(options, align_thrust_above_n=threshold))
             outcome = self._scvx(problem, guess, feasible_by=None if last else options.fallback_after)
             if outcome.feasible or last:
                 break
             spent += outcome.history
         if attempt:
-            given_up = ", ".join(f"{t / 1e3:g}" for t in thresholds[:attempt])
-            label += f", lifted at {threshold / 1e3:g} kN (lifts at {given_up} kN not feasible by iteration {options.fallback_after})"
+            label += (
+                f" from t_f^0 = {solve[0]:g} s, lifted at {threshold / 1e3:g} kN (first guess {attempt + 1}; "
+                f"the {attempt} before not feasible by iteration {options.fallback_after})"
+            )
         return _Run(outcome, label, tuple(spent), attempt + 1)
 
     def _homotopy(self, state: np.ndarray, attitude_fixed: bool) -> _Run:
