@@ -127,7 +127,7 @@ def _solver_candidates(vehicle) -> None:
 def _campaign(settings, vehicle, scenario) -> None:
     dispersions = load_dispersions()
     cases = int(os.environ.get("GUIDANCE_BENCH_CASES", settings.robustness.cases))
-    feasible = first_lift = converged = 0
+    feasible = first_guess = converged = 0
     failures, fallbacks = [], []
     walls = []
     for seed in range(cases):
@@ -138,7 +138,7 @@ def _campaign(settings, vehicle, scenario) -> None:
             result.first_feasible_iteration <= FEASIBLE_WITHIN
         )
         feasible += on_time
-        first_lift += on_time and result.attempts == 1
+        first_guess += on_time and result.attempts == 1
         converged += result.converged
         if not (on_time and result.converged):
             failures.append((seed, result))
@@ -146,22 +146,22 @@ def _campaign(settings, vehicle, scenario) -> None:
             fallbacks.append((seed, result))
     print(
         f"robustness, K = {settings.nodes}, {cases} seeded cases: feasible within {FEASIBLE_WITHIN} iterations "
-        f"{100.0 * feasible / cases:.1f} % ({100.0 * first_lift / cases:.1f} % from the first lift, the rest "
-        f"after lifts given up at iteration {settings.point_mass.fallback_after}), converged within "
+        f"{100.0 * feasible / cases:.1f} % ({100.0 * first_guess / cases:.1f} % from the first guess, the rest "
+        f"after first guesses given up at iteration {settings.point_mass.fallback_after}), converged within "
         f"i_max = {settings.max_iterations} {100.0 * converged / cases:.1f} %; wall per case median "
         f"{np.median(walls):.2f} s, max {np.max(walls):.2f} s",
         flush=True,
     )
     for seed, result in fallbacks:
         print(
-            f"  seed {seed:3d}: passed from lift {result.attempts} after {len(result.initialisation_history)} "
+            f"  seed {seed:3d}: passed from first guess {result.attempts} after {len(result.initialisation_history)} "
             f"earlier subproblems, {result.wall_time_s:.2f} s: {result.initialisation}",
             flush=True,
         )
     for seed, result in failures:
         print(
             f"  seed {seed:3d}: feasible {result.feasible} (first at {result.first_feasible_iteration}), "
-            f"converged {result.converged}, {result.iterations} iterations of lift {result.attempts}, "
+            f"converged {result.converged}, {result.iterations} iterations of first guess {result.attempts}, "
             f"m_f {result.final_mass_kg:.0f} kg, "
             f"first guess {result.initialisation}: {result.reason}",
             flush=True,

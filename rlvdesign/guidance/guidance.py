@@ -37,7 +37,7 @@ class _Run(NamedTuple):
     outcome: ScvxOutcome
     initialisation: str  # how its first guess was made
     spent: tuple[Iteration, ...]  # subproblems solved before it (point mass, lifts given up on, homotopy)
-    attempts: int  # SCvx runs from first guesses: 1 + the lifts given up on
+    attempts: int  # SCvx runs from first guesses: 1 + the first guesses given up on
 
 
 class Guidance:

@@ -88,8 +88,8 @@ class GuidanceResult:
         Every subproblem the call solved before the SCvx run of ``history``:
         the 3-DoF point-mass solve, lifts given up on, homotopy steps.
     attempts : int
-        SCvx runs from first guesses: 1, plus the lifts of a first call given
-        up on (each after ``[point_mass] fallback_after`` iterations).
+        SCvx runs from first guesses: 1, plus the first guesses of a first
+        call given up on (each after ``[point_mass] fallback_after`` iterations).
     """
 
     start_time_s: float
