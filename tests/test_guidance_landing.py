@@ -277,6 +277,25 @@ def test_a_lift_not_feasible_by_fallback_after_gives_way_to_the_next():
     assert result.solver_time_s > sum(it.solver_time_s for it in result.history)
 
 
+def test_warm_restarts_use_the_warm_reject_ratio_and_first_calls_the_cold_one(nominal, monkeypatch):
+    from rlvdesign.guidance import guidance as guidance_module
+
+    seen = []
+
+    def recording(problem, guess, algorithm, *args):
+        seen.append(algorithm.reject_ratio)
+        return solve_scvx(problem, guess, algorithm, *args)
+
+    solve_scvx = guidance_module.solve_scvx
+    monkeypatch.setattr(guidance_module, "solve_scvx", recording)
+    small = guidance_for(VEHICLE, SCENARIO, SMALL)
+    small.solve(20.0, nominal.reference(20.0).state, attitude_fixed=True, previous=nominal)
+    assert seen == [SMALL.scvx.warm_reject_ratio] and SMALL.scvx.warm_reject_ratio < SMALL.scvx.reject_ratio
+    seen.clear()
+    small.solve(0.0, initial_state(SCENARIO), attitude_fixed=False)
+    assert seen and set(seen) == {SMALL.scvx.reject_ratio}  # point mass and 6-DoF solves alike
+
+
 def test_injected_solver_failure_returns_the_previous_reference(nominal):
     calls = {"count": 0}
 
