@@ -388,8 +388,8 @@ class PointMassInitialisation:
         default=(),
         doc="t_f^0 of further 3-DoF solves, each lifted at every threshold in turn once the lifts of the solve before have failed",
     )
-    fallback_max_iterations: tuple[float, ...] = quantity(
-        low=1.0, high=1000.0, default=(), doc="i_max of those 3-DoF solves, one per fallback_initial_time_of_flight_s"
+    fallback_max_iterations: tuple[int, ...] = quantity(
+        low=1, high=1000, default=(), doc="i_max of those 3-DoF solves, one per fallback_initial_time_of_flight_s"
     )
 
     def validate(self, check: Check) -> None:
@@ -398,16 +398,11 @@ class PointMassInitialisation:
             "fallback_max_iterations",
             f"needs one entry per fallback_initial_time_of_flight_s ({len(self.fallback_initial_time_of_flight_s)})",
         )
-        check(
-            all(float(n).is_integer() for n in self.fallback_max_iterations),
-            "fallback_max_iterations",
-            "iteration limits are whole numbers",
-        )
 
     def solves(self, initial_time_of_flight_s: float) -> tuple[tuple[float, int], ...]:
         """(t_f^0 [s], i_max) of the 3-DoF solves a first call may make, in order."""
         fallbacks = zip(self.fallback_initial_time_of_flight_s, self.fallback_max_iterations)
-        return ((initial_time_of_flight_s, self.max_iterations), *((t, int(n)) for t, n in fallbacks))
+        return ((initial_time_of_flight_s, self.max_iterations), *fallbacks)
 
 
 @dataclass(frozen=True)

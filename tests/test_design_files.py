@@ -139,7 +139,7 @@ def test_missing_and_unknown_keys(tmp_path):
     "point_mass, key, fragment",
     [
         ({"fallback_max_iterations": [40]}, "point_mass.fallback_max_iterations", "one entry per"),
-        ({"fallback_max_iterations": [40.5, 20]}, "point_mass.fallback_max_iterations", "whole numbers"),
+        ({"fallback_max_iterations": [40.5, 20]}, "point_mass.fallback_max_iterations", "expected an integer"),
         ({"fallback_align_thrust_above_n": [0.0]}, "point_mass.fallback_align_thrust_above_n", "accepted range"),
         ({"fallback_after": 0}, "point_mass.fallback_after", "accepted range"),
     ],

@@ -18,7 +18,7 @@ from rlvdesign.guidance.discretisation import discretise
 from rlvdesign.guidance.initial_guess import straight_line, time_shifted
 from rlvdesign.guidance.landing import QUATERNION, VELOCITY, body_axis, body_axis_jacobian
 from rlvdesign.guidance.models import guidance_for, initial_state
-from rlvdesign.guidance.point_mass import body_rates, shortest_arc
+from rlvdesign.guidance.point_mass import body_rates, lift, shortest_arc
 from rlvdesign.guidance.problem import Trajectory
 from rlvdesign.guidance.robustness import dispersed_start
 from rlvdesign.guidance.subproblem import SubproblemSolution, build_subproblem
@@ -151,7 +151,7 @@ def test_range_based_scaling_makes_the_boundary_values_order_one(guidance):
 def test_cvxpy_statement_and_direct_assembly_agree_on_the_landing_subproblem(guidance):
     small = guidance_for(VEHICLE, SCENARIO, SMALL)
     problem = small.problem(initial_state(SCENARIO), attitude_fixed=False)
-    guess, _ = small.first_guess(problem)
+    guess = lift(small.point_mass(problem)[0].trajectory, problem, SMALL.point_mass)
     disc = discretise(problem.dynamics, guess.states, guess.controls, guess.time_of_flight_s)
     sub = build_subproblem(problem, guess, disc, SMALL.scvx, SMALL.scvx.initial_radius)
     direct, stated = clarabel_assembly.solve(sub), cvxpy_statement.solve(sub)

@@ -108,18 +108,6 @@ class Guidance:
             step=scvx.step_tolerance,
         )
 
-    def first_guess(self, problem: LandingProblem) -> tuple[Trajectory, str]:
-        """The initial reference of a call without a previous solution, and how it was made.
-
-        ``initialisation = "straight-line"``: the paper's eq. (20).
-        ``"point-mass"``: the 3-DoF point-mass solution (:meth:`point_mass`) lifted
-        to 6-DoF with ``[point_mass] align_thrust_above_n``.
-        """
-        if self.settings.initialisation == "straight-line":
-            return self._straight_line(problem), "straight-line"
-        outcome, label = self.point_mass(problem)
-        return lift(outcome.trajectory, problem, self.settings.point_mass), label
-
     def point_mass(
         self, problem: LandingProblem, initial_time_of_flight_s: float | None = None, max_iterations: int | None = None
     ) -> tuple[ScvxOutcome, str]:
