@@ -320,6 +320,25 @@ class ScvxAlgorithm:
         default=None,
         doc="rho_0 of the calls that start from a previous solution (default: reject_ratio)",
     )
+    merit_defects: str = quantity(
+        choices=("all", "beyond-tolerance"),
+        default="all",
+        doc="defects the ratio test's merit counts once an iterate is feasible: all, or their excess over the feasibility tolerances",
+    )
+    max_shrink_factor: float | None = quantity(
+        low=1.0,
+        low_open=True,
+        high=1e9,
+        default=None,
+        doc="largest shrink of the trust region at one step (default: unbounded)",
+    )
+    stopping_step_fraction: float | None = quantity(
+        low=0.0,
+        low_open=True,
+        high=1.0,
+        default=None,
+        doc="the changes rule counts a step only when its largest change is below this fraction of the radius (default: any step)",
+    )
 
     def validate(self, check: Check) -> None:
         check(

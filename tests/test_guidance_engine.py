@@ -8,7 +8,9 @@
   assembly reach the same optimum on the same data, for every option.
 * The whole loop on a vertical point-mass landing in vacuum, whose
   fuel-optimal free-final-time solution is known in closed form (Meditch
-  1964: coast, then full thrust to touchdown).
+  1964: coast, then full thrust to touchdown), with the design file's
+  settings and with the refinement options (tolerance-band merit, bounded
+  shrink, stopping only on steps inside the trust region).
 """
 
 from __future__ import annotations
@@ -25,11 +27,11 @@ from scipy.optimize import brentq
 from rlvdesign.designs import load_guidance
 from rlvdesign.guidance import clarabel_assembly, cvxpy_statement
 from rlvdesign.guidance.constraints import ConeConstraint, LinearConstraint, constant_rows
-from rlvdesign.guidance.discretisation import discretise, propagate_intervals, substeps
+from rlvdesign.guidance.discretisation import discretise, propagate, propagate_intervals, substeps
 from rlvdesign.guidance.problem import Trajectory
 from rlvdesign.guidance.scaling import Scaling
-from rlvdesign.guidance.scvx import Tolerances, solve_scvx
-from rlvdesign.guidance.subproblem import build_subproblem
+from rlvdesign.guidance.scvx import Tolerances, _update_radius, defects_of, merit, solve_scvx
+from rlvdesign.guidance.subproblem import build_subproblem, virtual_control_penalty
 
 G0 = 9.80665
 SETTINGS = load_guidance()
@@ -398,3 +400,51 @@ def test_scvx_with_a_thrust_floor_respects_it_exactly():
     out = solve_scvx(problem, problem.guess(30, 30.0), SETTINGS.scvx, SETTINGS.max_iterations, tolerances(problem))
     assert out.feasible, out.assessment.reason
     assert np.min(np.linalg.norm(out.trajectory.controls, axis=1)) >= 8000.0 * (1 - 1e-6)
+
+
+# ---------------------------------------------------------------------------
+# refinement options: tolerance-band merit, bounded shrink, interior stopping
+# ---------------------------------------------------------------------------
+
+REFINED = dataclasses.replace(
+    SETTINGS.scvx, merit_defects="beyond-tolerance", max_shrink_factor=10.0, stopping_step_fraction=0.99
+)
+
+
+@pytest.mark.parametrize("norm, expected", [("l1", 1.0 + 0.5), ("l2", np.hypot(1.0, 0.5))])
+def test_virtual_control_penalty_counts_only_the_excess_over_a_band(norm, expected):
+    nu = np.array([[0.5, -2.0], [-1.5, 0.1]])
+    band = np.array([1.0, 1.0])
+    assert virtual_control_penalty(nu, norm, band) == pytest.approx(expected)
+    assert virtual_control_penalty(nu, norm) == pytest.approx(np.abs(nu).sum() if norm == "l1" else np.linalg.norm(nu))
+
+
+def test_band_merit_of_a_solution_within_tolerance_is_its_terminal_cost():
+    problem = VerticalLanding()
+    out = solve_scvx(problem, problem.guess(30, 30.0), SETTINGS.scvx, SETTINGS.max_iterations, tolerances(problem))
+    trajectory = out.trajectory
+    prop = propagate(problem.dynamics, trajectory.states, trajectory.controls, trajectory.time_of_flight_s)
+    assert np.all(np.abs(defects_of(trajectory, prop)) < problem.defect_tolerance)
+    terminal = float(problem.terminal_cost @ problem.scaling.scale_states(trajectory.states[-1]))
+    band = problem.defect_tolerance / problem.scaling.state
+    assert merit(problem, trajectory, prop, REFINED, band) == terminal
+    assert merit(problem, trajectory, prop, REFINED) > terminal  # every defect counted: some are not zero
+
+
+def test_max_shrink_factor_bounds_the_shrink_after_a_very_bad_ratio():
+    target = 0.5 * (SETTINGS.scvx.shrink_ratio + SETTINGS.scvx.grow_ratio)  # the middle of the band
+    aimed = _update_radius(1.0, 1.0, -1e4, False, SETTINGS.scvx)
+    assert aimed == pytest.approx((1.0 - target) / (1.0 + 1e4))
+    assert _update_radius(1.0, 1.0, -1e4, False, REFINED) == pytest.approx(1.0 / REFINED.max_shrink_factor)
+    # a mild rejection shrinks as aimed, within the bound, either way
+    mild = _update_radius(1.0, 1.0, -0.1, False, SETTINGS.scvx)
+    assert _update_radius(1.0, 1.0, -0.1, False, REFINED) == mild == pytest.approx((1.0 - target) / 1.1)
+
+
+def test_refinement_options_find_the_closed_form_optimum_too():
+    problem = VerticalLanding()
+    time_of_flight, final_mass = problem.optimum()
+    out = solve_scvx(problem, problem.guess(30, 30.0), REFINED, 100, tolerances(problem))
+    assert out.converged and out.feasible, out.reason + " / " + out.assessment.reason
+    assert final_mass - 1.0 < out.trajectory.states[-1, 0] < final_mass + 0.05
+    assert out.trajectory.time_of_flight_s == pytest.approx(time_of_flight, abs=0.1)

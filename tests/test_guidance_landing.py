@@ -177,6 +177,21 @@ def test_nominal_solution_meets_the_acceptance(nominal):
     np.testing.assert_allclose(nominal.states[-1, 4:7], SCENARIO.target.velocity_m_s, atol=1e-4)
 
 
+def test_refinement_options_carry_the_nominal_past_where_the_change_rule_stops(nominal):
+    """The design file's "converged" nominal has stalled, not reached an optimum: counting the
+    defects beyond the tolerances only (with a bounded shrink, and stopping only after a step
+    inside the trust region) SCvx goes on to a solution that keeps far more propellant."""
+    scvx = dataclasses.replace(
+        SETTINGS.scvx, merit_defects="beyond-tolerance", max_shrink_factor=10.0, stopping_step_fraction=0.99
+    )
+    refined = dataclasses.replace(SETTINGS, max_iterations=100, scvx=scvx)
+    result = guidance_for(VEHICLE, SCENARIO, refined).solve(0.0, initial_state(SCENARIO), attitude_fixed=False)
+    assert result.feasible and result.converged, result.reason
+    assert result.assessment.max_constraint_violation < SETTINGS.feasibility.constraint
+    assert result.final_mass_kg > nominal.final_mass_kg + 500.0
+    assert result.iterations > SETTINGS.max_iterations  # the price: more iterations than i_max
+
+
 def test_first_guess_reports_the_propellant_the_point_mass_solution_leaves(nominal):
     """The label of the 3-DoF first guess gives its final mass: above the 6-DoF optimum's on the
     nominal (no attitude dynamics, no aerodynamic moment to trim) and below the initial mass."""

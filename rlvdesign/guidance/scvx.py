@@ -17,6 +17,15 @@ Figure 7) and decides what to do with the candidate:
 * ``trust_region = "soft"`` (the paper): accept every step, the quadratic
   penalty alone limits it.
 
+With ``merit_defects = "beyond-tolerance"`` the merit and the model count,
+once an iterate is feasible, only the part of each defect (and of each
+virtual control) beyond the feasibility tolerances: the exact penalty of the
+verdict's own constraint ``|defect| <= tolerance``. With every defect counted
+(``"all"``) defects far below the tolerances, second order in the step, make
+good steps look bad near a solution (the Maratos effect), the radius
+collapses and the change-based stopping rule fires where the iterates have
+stalled rather than at a stationary point.
+
 Defects are the per-interval multiple-shooting defects: the nonlinear model
 integrated over each interval from its node with the iterate's controls,
 against the next node. A candidate is judged on that propagation alone; its
@@ -24,7 +33,9 @@ sensitivities (the second pass of :mod:`.discretisation`, reusing the
 propagation's stage points) are computed only once it is accepted and
 another subproblem is built about it. The stopping rules are ``"changes"``
 (|d m_f|, |d t_f| and ||nu||_1 below their tolerances after an accepted
-step) or the paper's ``"step"`` (trust-region step below Delta_tol). A
+step; with ``stopping_step_fraction`` only after a step that stayed inside
+the trust region) or the paper's ``"step"`` (trust-region step below
+Delta_tol). A
 solver status other than Solved/AlmostSolved keeps the previous iterate (and
 shrinks the radius).
 """
@@ -288,8 +299,18 @@ def assess(
     )
 
 
-def merit(problem: TrajectoryProblem, trajectory: Trajectory, propagation: Propagation, algorithm: ScvxAlgorithm) -> float:
-    """Nonlinear penalised cost of an iterate, the counterpart of the model cost."""
+def merit(
+    problem: TrajectoryProblem,
+    trajectory: Trajectory,
+    propagation: Propagation,
+    algorithm: ScvxAlgorithm,
+    band: np.ndarray | None = None,
+) -> float:
+    """Nonlinear penalised cost of an iterate, the counterpart of the model cost.
+
+    With ``band`` (per state, scaled) the defects count beyond it only, as the
+    virtual control of :func:`.subproblem.model_cost` with the same band.
+    """
     scaling = problem.scaling
     defects_hat = scaling.scale_states(defects_of(trajectory, propagation))
     w = np.hstack([scaling.scale_states(trajectory.states), scaling.scale_controls(trajectory.controls)])
@@ -298,7 +319,7 @@ def merit(problem: TrajectoryProblem, trajectory: Trajectory, propagation: Propa
     violation = sum(float(np.maximum(r, 0.0).sum()) for r in residuals)
     terminal = float(problem.terminal_cost @ scaling.scale_states(trajectory.states[-1]))
     return terminal + algorithm.virtual_control_weight * (
-        virtual_control_penalty(defects_hat, algorithm.virtual_control_norm) + violation
+        virtual_control_penalty(defects_hat, algorithm.virtual_control_norm, band) + violation
     )
 
 
@@ -365,6 +386,10 @@ def solve_scvx(
     ref_prop = propagate_about(reference)
     ref_disc = None  # linearised when the next subproblem is built about it
     first_disc_time = time.perf_counter() - start
+    # Once an iterate is feasible, "beyond-tolerance" judges steps by the defects
+    # beyond the feasibility tolerances only (the verdict's own constraint).
+    tolerance_band = problem.defect_tolerance / scaling.state
+    band = None
     ref_merit = merit(problem, reference, ref_prop, algorithm)
     ref_nu = float("inf")
     assessment = assess(problem, reference, ref_prop, ref_nu, tolerances)
@@ -397,8 +422,8 @@ def solve_scvx(
             cand_prop = propagate_about(candidate)
             t_assessment = time.perf_counter()
             disc_time += t_assessment - t_disc
-            cand_merit = merit(problem, candidate, cand_prop, algorithm)
-            predicted = ref_merit - model_cost(sub, sol)
+            cand_merit = merit(problem, candidate, cand_prop, algorithm, band)
+            predicted = ref_merit - model_cost(sub, sol, band)
             actual = ref_merit - cand_merit
             ratio = actual / predicted if predicted > _NEGLIGIBLE_DECREASE else 1.0
             # Below the objective tolerance the model and the merit differ by
@@ -412,8 +437,14 @@ def solve_scvx(
                 reference, ref_prop, ref_disc, ref_merit = candidate, cand_prop, None, cand_merit
                 ref_nu = float(np.abs(sol.virtual_control).sum())
                 assessment = assess(problem, reference, ref_prop, ref_nu, tolerances)
+                # A step the trust region cut short says nothing of convergence.
+                inside = (
+                    algorithm.stopping_step_fraction is None
+                    or not ratio_test
+                    or _largest_change(sub, sol) < algorithm.stopping_step_fraction * used_radius
+                )
                 if algorithm.stopping_rule == "changes":
-                    converged = (
+                    converged = inside and (
                         terminal_change < tolerances.objective
                         and time_change < tolerances.time_of_flight_s
                         and ref_nu < tolerances.virtual_control
@@ -426,6 +457,9 @@ def solve_scvx(
         if assessment.feasible:
             first_feasible = index if first_feasible is None else first_feasible
             last_feasible = (index, reference, assessment)
+            if band is None and algorithm.merit_defects == "beyond-tolerance":
+                band = tolerance_band
+                ref_merit = merit(problem, reference, ref_prop, algorithm, band)
         history.append(
             Iteration(
                 index=index,
@@ -486,11 +520,17 @@ def _update_radius(radius: float, step: float, ratio: float, accepted: bool, alg
     is far below the acceptance band: the merit's error grows like the step
     squared while the predicted decrease grows like the step, so 1 - ratio
     scales with the step, and the next step is aimed at the middle of the
-    band. The radius grows only when the step reached it.
+    band, but by no more than ``max_shrink_factor`` when that is set (a
+    merit with a kink, the tolerance band of ``merit_defects =
+    "beyond-tolerance"``, gives ratios of -1e4 for steps only twice too
+    long). The radius grows only when the step reached it.
     """
     if not accepted or ratio < algorithm.shrink_ratio:
         target = 0.5 * (algorithm.shrink_ratio + algorithm.grow_ratio)
-        return min(radius, step) * min(1.0 / algorithm.shrink_factor, (1.0 - target) / (1.0 - ratio))
+        factor = min(1.0 / algorithm.shrink_factor, (1.0 - target) / (1.0 - ratio))
+        if algorithm.max_shrink_factor is not None:
+            factor = max(factor, 1.0 / algorithm.max_shrink_factor)
+        return min(radius, step) * factor
     if ratio >= algorithm.grow_ratio and step >= radius / algorithm.grow_factor:
         return min(radius * algorithm.grow_factor, algorithm.max_radius)
     return radius

@@ -154,16 +154,24 @@ class SubproblemSolution:
         return self.status in ACCEPTED_STATUSES
 
 
-def virtual_control_penalty(nu: np.ndarray, norm: str) -> float:
-    """``||nu||_1`` or ``||nu||_2`` over all intervals and states."""
-    return float(np.abs(nu).sum() if norm == "l1" else np.linalg.norm(nu))
+def virtual_control_penalty(nu: np.ndarray, norm: str, band: np.ndarray | None = None) -> float:
+    """``||nu||_1`` or ``||nu||_2`` over all intervals and states.
+
+    With ``band`` (per state, scaled) only the part of each ``|nu|`` beyond
+    it counts: the penalty of the constraint ``|nu| <= band``.
+    """
+    excess = nu if band is None else np.maximum(np.abs(nu) - band, 0.0)
+    return float(np.abs(excess).sum() if norm == "l1" else np.linalg.norm(excess))
 
 
-def model_cost(sub: Subproblem, sol: SubproblemSolution) -> float:
-    """Cost of a solution without its trust-region and time-step terms."""
+def model_cost(sub: Subproblem, sol: SubproblemSolution, band: np.ndarray | None = None) -> float:
+    """Cost of a solution without its trust-region and time-step terms
+    (the virtual control counted beyond ``band`` only, when given; see
+    :func:`virtual_control_penalty`)."""
     return float(
         sub.terminal_cost @ sol.states[-1]
-        + sub.virtual_control_weight * (virtual_control_penalty(sol.virtual_control, sub.virtual_control_norm) + sol.slacks.sum())
+        + sub.virtual_control_weight
+        * (virtual_control_penalty(sol.virtual_control, sub.virtual_control_norm, band) + sol.slacks.sum())
     )
 
 
