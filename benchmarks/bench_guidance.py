@@ -10,7 +10,9 @@ warm re-solves from states along the nominal solution at t = 10, 20, ..., 80 s. 
 nominal first call and the first call of the guidance that flies (``guidance/table-fins.toml``
 on the reachable divert: table aerodynamics and fins, homotopy, descent corridor), the same
 solve line and split with each candidate of Clarabel settings (``[scvx.solver]``): the
-solver's share and the solution it lands on (m_f, t_f) side by side. Then the robustness
+solver's share and the solution it lands on (m_f, t_f) side by side. Then the nominal first
+call with ``guidance/refined.toml`` beside the design file's: how far past the change rule's
+stall SCvx goes, and what it costs. Then the robustness
 campaign of ``[robustness]`` in ``guidance.toml`` at the design file's K:
 both rates (and how many cases needed a fallback lift), every case a fallback
 lift rescued, and every failure with its seed and reason. Solver times include
@@ -43,6 +45,8 @@ FIRST_CALLS = (
     ("scenarios/nominal.toml", "guidance.toml"),
     ("scenarios/reachable-divert.toml", "guidance/table-fins.toml"),
 )
+#: Offline refinement compared with the design file on the nominal first call.
+REFINEMENT_FILE = "guidance/refined.toml"
 #: Clarabel settings tried on them: (label, ``[scvx.solver]`` keys over the file's own).
 SOLVER_CANDIDATES = (
     ("as the file", {}),
@@ -124,6 +128,15 @@ def _solver_candidates(vehicle) -> None:
             print(f"    {_split_line(first.history)}", flush=True)
 
 
+def _refinement(settings, vehicle, scenario) -> None:
+    """Nominal first call with the design file and with :data:`REFINEMENT_FILE`."""
+    refined = load_guidance(REFINEMENT_FILE)
+    print(f"nominal first call, K = {settings.nodes}, the design file against {REFINEMENT_FILE}:", flush=True)
+    for label, case in (("design file", settings), ("refined", refined)):
+        first = guidance_for(vehicle, scenario, case).solve(0.0, initial_state(scenario), attitude_fixed=False)
+        print("  " + _solve_line(label, first), flush=True)
+
+
 def _campaign(settings, vehicle, scenario) -> None:
     dispersions = load_dispersions()
     cases = int(os.environ.get("GUIDANCE_BENCH_CASES", settings.robustness.cases))
@@ -174,6 +187,7 @@ def main() -> None:
     for nodes in (50, 100):
         _nodes(nodes, settings, vehicle, scenario)
     _solver_candidates(vehicle)
+    _refinement(settings, vehicle, scenario)
     _campaign(settings, vehicle, scenario)
 
 

@@ -406,9 +406,7 @@ def test_scvx_with_a_thrust_floor_respects_it_exactly():
 # refinement options: tolerance-band merit, bounded shrink, interior stopping
 # ---------------------------------------------------------------------------
 
-REFINED = dataclasses.replace(
-    SETTINGS.scvx, merit_defects="beyond-tolerance", max_shrink_factor=10.0, stopping_step_fraction=0.99
-)
+REFINED = load_guidance("guidance/refined.toml").scvx
 
 
 @pytest.mark.parametrize("norm, expected", [("l1", 1.0 + 0.5), ("l2", np.hypot(1.0, 0.5))])

@@ -178,13 +178,10 @@ def test_nominal_solution_meets_the_acceptance(nominal):
 
 
 def test_refinement_options_carry_the_nominal_past_where_the_change_rule_stops(nominal):
-    """The design file's "converged" nominal has stalled, not reached an optimum: counting the
-    defects beyond the tolerances only (with a bounded shrink, and stopping only after a step
-    inside the trust region) SCvx goes on to a solution that keeps far more propellant."""
-    scvx = dataclasses.replace(
-        SETTINGS.scvx, merit_defects="beyond-tolerance", max_shrink_factor=10.0, stopping_step_fraction=0.99
-    )
-    refined = dataclasses.replace(SETTINGS, max_iterations=100, scvx=scvx)
+    """The design file's "converged" nominal has stalled, not reached an optimum: with
+    guidance/refined.toml (defects counted beyond the tolerances only, a bounded shrink, stopping
+    only after a step inside the trust region) SCvx goes on to a solution with far more propellant."""
+    refined = load_guidance("guidance/refined.toml")
     result = guidance_for(VEHICLE, SCENARIO, refined).solve(0.0, initial_state(SCENARIO), attitude_fixed=False)
     assert result.feasible and result.converged, result.reason
     assert result.assessment.max_constraint_violation < SETTINGS.feasibility.constraint
