@@ -72,6 +72,15 @@ def test_regenerating_one_configuration_reads_the_copy_and_writes_into_it(copy):
         assert slot.mu_fin == pytest.approx(expected, rel=1e-9)
 
 
+def test_regenerating_unchanged_inputs_keeps_every_table_bit_for_bit(copy):
+    before = {name: (copy / "gains" / name).read_bytes() for name in ("tvc.toml", "control-moment.toml", "reference.csv")}
+    out = io.StringIO()
+    run = regenerate(1, progress=False, stream=out, designs_dir=copy)
+    assert set(run.tables) == {"tvc", "control-moment"}
+    assert out.getvalue().count("no input changed; its designs stand") == 2
+    assert {name: (copy / "gains" / name).read_bytes() for name in before} == before
+
+
 def test_flight_designs_from_a_directory_read_its_files(copy):
     substitute(copy / "vehicle.toml", "max_deflection_deg = 10.0", "max_deflection_deg = 15.0")
     substitute(copy / "control.toml", "max_flight_time_s = 400.0", "max_flight_time_s = 300.0")

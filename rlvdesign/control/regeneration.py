@@ -19,11 +19,13 @@ process) with a progress bar. ``--check`` only compares the input digests of
 the committed tables with the current inputs (no guidance solve, no tuning)
 and exits 1 naming every stale table and changed input.
 
-A table whose only changed input is ``guidance.toml``, while the reference
-solved from it is byte for byte the one the table was designed on (a setting
-the nominal first call does not use), keeps its designs: the loops depend on
-the guidance settings through the reference alone, so only its digests are
-renewed. ``--redesign`` tunes every loop regardless.
+A table none of whose inputs changed, or whose only changed input is
+``guidance.toml`` while the reference solved from it is byte for byte the one
+the table was designed on (a setting the nominal first call does not use),
+keeps its designs: the loops depend on the guidance settings through the
+reference alone, so only its digests are renewed (the tuning is not
+reproducible to the last bit, and the flights are chaotic in it).
+``--redesign`` tunes every loop regardless.
 
 :func:`regenerate` and :func:`check` read the design files of ``designs/`` by
 default; ``designs_dir`` points them at a copy (a vehicle of one's own), whose
@@ -336,8 +338,8 @@ def regenerate(
         Design configurations to regenerate (``"tvc"``, ``"control-moment"``);
         default all. The others' tables are left as they are.
     redesign : bool
-        Tune every loop even when a table's designs stand (only the
-        guidance settings changed and the reference is the same).
+        Tune every loop even when a table's designs stand (no input changed,
+        or only the guidance settings and the reference is the same).
     """
     from ..dynamics.control_design import ControlDesignModel
     from ..dynamics.physical_models import PhysicalModels
@@ -361,10 +363,11 @@ def regenerate(
     tables = {}
     for design, file_name in list(files.items()):
         path = output_dir / file_name
-        if not redesign and path.exists() and changed_inputs((stored := load_gain_table(path)).inputs, digests) == ["guidance"]:
+        if not redesign and path.exists() and set(changed := changed_inputs((stored := load_gain_table(path)).inputs, digests)) <= {"guidance"}:
             tables[design] = dataclasses.replace(stored, inputs=digests)
             write_gain_table(tables[design], path, TITLES[design])
-            print(f"\n{path}: the guidance settings changed, the reference did not; its designs stand", file=stream)
+            why = "the guidance settings changed, the reference did not" if changed else "no input changed"
+            print(f"\n{path}: {why}; its designs stand", file=stream)
             print_table(tables[design], stream)
             del files[design]
     if not files:
