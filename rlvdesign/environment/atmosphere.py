@@ -90,7 +90,8 @@ class _ExpCubic:
         """``exp(p)`` and, when asked, its slope [per m] at altitudes located by :meth:`interval`
         (of this table or of one on the same nodes); the slope is None otherwise."""
         index, offset, inside = located
-        coefficients = np.moveaxis(self._coefficients[index], -1, 0)
+        rows = self._coefficients[index]
+        coefficients = (rows[..., 0], rows[..., 1], rows[..., 2], rows[..., 3])
         value = np.exp(_cubic(coefficients, offset))
         if not with_slope:
             return value, None
