@@ -187,6 +187,9 @@ def test_refinement_options_carry_the_nominal_past_where_the_change_rule_stops(n
     assert result.assessment.max_constraint_violation < SETTINGS.feasibility.constraint
     assert result.final_mass_kg > nominal.final_mass_kg + 500.0
     assert result.iterations > SETTINGS.max_iterations  # the price: more iterations than i_max
+    # the design file's verdict says it came on a step the trust region cut short; the refined one did not
+    assert "the trust region cut short" not in result.reason
+    assert "on a step the trust region cut short" in nominal.reason
 
 
 def test_first_guess_reports_the_propellant_the_point_mass_solution_leaves(nominal):

@@ -63,6 +63,9 @@ BACKENDS: dict[str, Callable[[Subproblem], SubproblemSolution]] = {
 
 #: Below this predicted decrease the model sees no improvement: the step is taken as is.
 _NEGLIGIBLE_DECREASE = 1e-12
+#: A step whose largest change reaches this fraction of the radius ends on the
+#: trust-region boundary (the conic solver meets the bound to its tolerance).
+_ON_THE_BOUNDARY = 0.99
 
 
 @dataclass(frozen=True)
@@ -438,11 +441,8 @@ def solve_scvx(
                 ref_nu = float(np.abs(sol.virtual_control).sum())
                 assessment = assess(problem, reference, ref_prop, ref_nu, tolerances)
                 # A step the trust region cut short says nothing of convergence.
-                inside = (
-                    algorithm.stopping_step_fraction is None
-                    or not ratio_test
-                    or _largest_change(sub, sol) < algorithm.stopping_step_fraction * used_radius
-                )
+                reach = _largest_change(sub, sol) / used_radius if ratio_test else 0.0
+                inside = algorithm.stopping_step_fraction is None or reach < algorithm.stopping_step_fraction
                 if algorithm.stopping_rule == "changes":
                     converged = inside and (
                         terminal_change < tolerances.objective
@@ -483,6 +483,11 @@ def solve_scvx(
         )
         if converged and assessment.feasible:
             reason = f"stopping rule met at iteration {index}"
+            if reach >= _ON_THE_BOUNDARY:
+                reason += (
+                    f" on a step the trust region cut short (radius {used_radius:.2g}): the iterates may have "
+                    "stalled short of a stationary point (stopping_step_fraction waits for a step inside it)"
+                )
             break
         if not sol.usable and not ratio_test:
             reason = f"solver status {sol.status} at iteration {index}; the soft trust region cannot retry"
