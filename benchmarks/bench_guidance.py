@@ -140,7 +140,7 @@ def _refinement(settings, vehicle, scenario) -> None:
 def _campaign(settings, vehicle, scenario) -> None:
     dispersions = load_dispersions()
     cases = int(os.environ.get("GUIDANCE_BENCH_CASES", settings.robustness.cases))
-    feasible = first_guess = converged = 0
+    feasible = first_guess = converged = on_boundary = 0
     failures, fallbacks = [], []
     walls = []
     for seed in range(cases):
@@ -153,6 +153,7 @@ def _campaign(settings, vehicle, scenario) -> None:
         feasible += on_time
         first_guess += on_time and result.attempts == 1
         converged += result.converged
+        on_boundary += result.stopped_on_boundary
         if not (on_time and result.converged):
             failures.append((seed, result))
         elif result.attempts > 1:
@@ -161,7 +162,8 @@ def _campaign(settings, vehicle, scenario) -> None:
         f"robustness, K = {settings.nodes}, {cases} seeded cases: feasible within {FEASIBLE_WITHIN} iterations "
         f"{100.0 * feasible / cases:.1f} % ({100.0 * first_guess / cases:.1f} % from the first guess, the rest "
         f"after first guesses given up at iteration {settings.point_mass.fallback_after}), converged within "
-        f"i_max = {settings.max_iterations} {100.0 * converged / cases:.1f} %; wall per case median "
+        f"i_max = {settings.max_iterations} {100.0 * converged / cases:.1f} % ({on_boundary} of them on a step "
+        f"the trust region cut short); wall per case median "
         f"{np.median(walls):.2f} s, max {np.max(walls):.2f} s",
         flush=True,
     )

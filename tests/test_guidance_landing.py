@@ -187,9 +187,9 @@ def test_refinement_options_carry_the_nominal_past_where_the_change_rule_stops(n
     assert result.assessment.max_constraint_violation < SETTINGS.feasibility.constraint
     assert result.final_mass_kg > nominal.final_mass_kg + 500.0
     assert result.iterations > SETTINGS.max_iterations  # the price: more iterations than i_max
-    # the design file's verdict says it came on a step the trust region cut short; the refined one did not
-    assert "the trust region cut short" not in result.reason
-    assert "on a step the trust region cut short" in nominal.reason
+    # the design file's verdict came on a step the trust region cut short, and says so; the refined one did not
+    assert nominal.stopped_on_boundary and "on a step the trust region cut short" in nominal.reason
+    assert not result.stopped_on_boundary and "the trust region cut short" not in result.reason
 
 
 def test_first_guess_reports_the_propellant_the_point_mass_solution_leaves(nominal):
@@ -379,6 +379,8 @@ def test_guide_command_writes_the_json_summary(tmp_path, capsys):
         assert key in info
     assert code == (0 if info["feasible"] else 1)
     assert info["iterations"] == len(info["history"])
+    assert isinstance(info["stopped_on_trust_region_boundary"], bool)
+    assert not (info["stopped_on_trust_region_boundary"] and not info["converged"])
     assert "feasible=" in capsys.readouterr().out
 
 

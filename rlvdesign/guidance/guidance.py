@@ -186,6 +186,7 @@ class Guidance:
             wall_time_s=time.perf_counter() - start,
             initialisation_history=run.spent,
             attempts=run.attempts,
+            stopped_on_boundary=outcome.stopped_on_boundary,
         )
 
     def _scvx(

@@ -66,6 +66,7 @@ def summary(
     out = {
         "feasible": result.feasible,
         "converged": result.converged,
+        "stopped_on_trust_region_boundary": result.stopped_on_boundary,
         "iterations": result.iterations,
         "first_feasible_iteration": result.first_feasible_iteration,
         "time_of_flight_s": result.time_to_go_s,

@@ -90,6 +90,10 @@ class GuidanceResult:
     attempts : int
         SCvx runs from first guesses: 1, plus the first guesses of a first
         call given up on (each after ``[point_mass] fallback_after`` iterations).
+    stopped_on_boundary : bool
+        Converged on a step that ended on the trust-region boundary: the
+        iterates may have stalled short of a stationary point (the Guidance
+        chapter, "What 'converged' means here").
     """
 
     start_time_s: float
@@ -108,6 +112,7 @@ class GuidanceResult:
     failure: str = ""
     initialisation_history: tuple[Iteration, ...] = ()
     attempts: int = 1
+    stopped_on_boundary: bool = False
 
     @property
     def time_to_go_s(self) -> float:

@@ -209,6 +209,9 @@ class ScvxOutcome:
         Why the loop stopped.
     first_feasible_iteration : int or None
         First iteration after which the reference was feasible.
+    stopped_on_boundary : bool
+        Converged on a step that ended on the trust-region boundary: the
+        iterates may have stalled short of a stationary point.
     """
 
     trajectory: Trajectory
@@ -217,6 +220,7 @@ class ScvxOutcome:
     converged: bool
     reason: str
     first_feasible_iteration: int | None
+    stopped_on_boundary: bool = False
 
     @property
     def feasible(self) -> bool:
@@ -403,6 +407,7 @@ def solve_scvx(
     reason = f"reached i_max = {max_iterations} iterations without meeting the stopping rule"
     first_feasible = None
     last_feasible = None
+    stopped_on_boundary = False
 
     for index in range(1, max_iterations + 1):
         t0 = time.perf_counter()
@@ -483,7 +488,8 @@ def solve_scvx(
         )
         if converged and assessment.feasible:
             reason = f"stopping rule met at iteration {index}"
-            if reach >= _ON_THE_BOUNDARY:
+            stopped_on_boundary = reach >= _ON_THE_BOUNDARY
+            if stopped_on_boundary:
                 reason += (
                     f" on a step the trust region cut short (radius {used_radius:.2g}): the iterates may have "
                     "stalled short of a stationary point (stopping_step_fraction waits for a step inside it)"
@@ -513,6 +519,7 @@ def solve_scvx(
         converged=converged,
         reason=reason,
         first_feasible_iteration=first_feasible,
+        stopped_on_boundary=bool(converged and stopped_on_boundary),
     )
 
 
