@@ -464,7 +464,7 @@ def build_parser(parser: argparse.ArgumentParser | None = None) -> argparse.Argu
     )
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.add_argument(
-        "--redesign", action="store_true", help="tune every loop, also where only guidance settings the reference does not use changed"
+        "--redesign", action="store_true", help="tune every loop, also where no input or only guidance settings the reference does not use changed"
     )
     return parser
 
