@@ -438,7 +438,11 @@ def solve_scvx(
             # second-order defects only: the ratio is noise, the step is taken.
             accepted = not ratio_test or ratio >= algorithm.reject_ratio or predicted < tolerances.objective
             if ratio_test:
-                radius = _update_radius(radius, _largest_change(sub, sol), ratio, accepted, algorithm)
+                largest = _largest_change(sub, sol)
+                reach = largest / used_radius  # of the radius the step was taken in
+                radius = _update_radius(radius, largest, ratio, accepted, algorithm)
+            else:
+                reach = 0.0
             if accepted:
                 terminal_change = abs(problem.terminal_cost @ (sol.states[-1] - sub.reference_states[-1]))
                 time_change = abs(candidate.time_of_flight_s - reference.time_of_flight_s)
@@ -446,7 +450,6 @@ def solve_scvx(
                 ref_nu = float(np.abs(sol.virtual_control).sum())
                 assessment = assess(problem, reference, ref_prop, ref_nu, tolerances)
                 # A step the trust region cut short says nothing of convergence.
-                reach = _largest_change(sub, sol) / used_radius if ratio_test else 0.0
                 inside = algorithm.stopping_step_fraction is None or reach < algorithm.stopping_step_fraction
                 if algorithm.stopping_rule == "changes":
                     converged = inside and (
@@ -488,7 +491,7 @@ def solve_scvx(
         )
         if converged and assessment.feasible:
             reason = f"stopping rule met at iteration {index}"
-            stopped_on_boundary = reach >= _ON_THE_BOUNDARY
+            stopped_on_boundary = bool(reach >= _ON_THE_BOUNDARY)
             if stopped_on_boundary:
                 reason += (
                     f" on a step the trust region cut short (radius {used_radius:.2g}): the iterates may have "
@@ -519,7 +522,7 @@ def solve_scvx(
         converged=converged,
         reason=reason,
         first_feasible_iteration=first_feasible,
-        stopped_on_boundary=bool(converged and stopped_on_boundary),
+        stopped_on_boundary=stopped_on_boundary,
     )
 
 
