@@ -94,7 +94,8 @@ def _split_line(history) -> str:
     )
 
 
-def _nodes(nodes: int, settings, vehicle, scenario) -> None:
+def _nodes(nodes: int, settings, vehicle, scenario):
+    """Cold and warm solves at K = ``nodes``: print their lines; return the cold result."""
     case = dataclasses.replace(settings, nodes=nodes)
     start = time.perf_counter()
     guidance = guidance_for(vehicle, scenario, case)
@@ -105,13 +106,14 @@ def _nodes(nodes: int, settings, vehicle, scenario) -> None:
     initialisation = cold.wall_time_s - sum(it.wall_time_s for it in cold.history)
     print(f"  cold, {_split_line(cold.history)}; initialisation (point-mass solve, lift) {initialisation:.2f} s", flush=True)
     if not cold.feasible:
-        return
+        return cold
     warm_history = []
     for time_s in WARM_TIMES_S:
         warm = guidance.solve(time_s, cold.reference(time_s).state, attitude_fixed=True, previous=cold)
         warm_history += warm.history
         print("  " + _solve_line(f"warm t={time_s:4.0f} s", warm), flush=True)
     print(f"  warm re-solves, {_split_line(warm_history)}", flush=True)
+    return cold
 
 
 def _solver_candidates(vehicle) -> None:
@@ -128,12 +130,15 @@ def _solver_candidates(vehicle) -> None:
             print(f"    {_split_line(first.history)}", flush=True)
 
 
-def _refinement(settings, vehicle, scenario) -> None:
-    """Nominal first call with the design file and with :data:`REFINEMENT_FILE`."""
-    refined = load_guidance(REFINEMENT_FILE)
+def _refinement(cold, settings, vehicle, scenario) -> None:
+    """The design file's nominal first call beside the one of :data:`REFINEMENT_FILE`.
+
+    ``cold`` is the design file's call when already solved at its K (else None).
+    """
     print(f"nominal first call, K = {settings.nodes}, the design file against {REFINEMENT_FILE}:", flush=True)
-    for label, case in (("design file", settings), ("refined", refined)):
-        first = guidance_for(vehicle, scenario, case).solve(0.0, initial_state(scenario), attitude_fixed=False)
+    for label, case, first in (("design file", settings, cold), ("refined", load_guidance(REFINEMENT_FILE), None)):
+        if first is None:
+            first = guidance_for(vehicle, scenario, case).solve(0.0, initial_state(scenario), attitude_fixed=False)
         print("  " + _solve_line(label, first), flush=True)
 
 
@@ -186,10 +191,9 @@ def _campaign(settings, vehicle, scenario) -> None:
 def main() -> None:
     """Run the guidance benchmark and print every figure."""
     settings, vehicle, scenario = load_guidance(), load_vehicle(), load_scenario()
-    for nodes in (50, 100):
-        _nodes(nodes, settings, vehicle, scenario)
+    cold = {nodes: _nodes(nodes, settings, vehicle, scenario) for nodes in (50, 100)}
     _solver_candidates(vehicle)
-    _refinement(settings, vehicle, scenario)
+    _refinement(cold.get(settings.nodes), settings, vehicle, scenario)
     _campaign(settings, vehicle, scenario)
 
 
