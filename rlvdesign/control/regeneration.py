@@ -363,7 +363,11 @@ def regenerate(
     tables = {}
     for design, file_name in list(files.items()):
         path = output_dir / file_name
-        if not redesign and path.exists() and set(changed := changed_inputs((stored := load_gain_table(path)).inputs, digests)) <= {"guidance"}:
+        if redesign or not path.exists():
+            continue
+        stored = load_gain_table(path)
+        changed = changed_inputs(stored.inputs, digests)
+        if set(changed) <= {"guidance"}:
             tables[design] = dataclasses.replace(stored, inputs=digests)
             write_gain_table(tables[design], path, TITLES[design])
             why = "the guidance settings changed, the reference did not" if changed else "no input changed"
