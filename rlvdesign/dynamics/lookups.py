@@ -75,8 +75,6 @@ def _air_data(arguments, with_partials):
         return flow_angles(*arguments), None
     data = air_data(np.stack(np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in arguments)), axis=-1))
     values = (data.airspeed, data.kappa, data.alpha, data.beta)
-    if not with_partials:
-        return values, None
     gradients = (data.airspeed_gradient, data.kappa_gradient, data.alpha_gradient, data.beta_gradient)
     return values, tuple(tuple(g[..., j] for j in range(3)) for g in gradients)
 
