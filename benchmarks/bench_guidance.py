@@ -12,7 +12,8 @@ on the reachable divert: table aerodynamics and fins, homotopy, descent corridor
 solve line and split with each candidate of Clarabel settings (``[scvx.solver]``): the
 solver's share and the solution it lands on (m_f, t_f) side by side. Then the nominal first
 call with ``guidance/refined.toml`` beside the design file's: how far past the change rule's
-stall SCvx goes, and what it costs. Then the robustness
+stall SCvx goes, and what it costs; and the warm re-solves along the refined solution with the
+design file's (in-flight) settings, which start from a stationary reference. Then the robustness
 campaign of ``[robustness]`` in ``guidance.toml`` at the design file's K:
 both rates (and how many cases needed a fallback lift), every case a fallback
 lift rescued, and every failure with its seed and reason. Solver times include
@@ -105,15 +106,29 @@ def _nodes(nodes: int, settings, vehicle, scenario):
     print("  " + _solve_line("cold", cold), flush=True)
     initialisation = cold.wall_time_s - sum(it.wall_time_s for it in cold.history)
     print(f"  cold, {_split_line(cold.history)}; initialisation (point-mass solve, lift) {initialisation:.2f} s", flush=True)
-    if not cold.feasible:
-        return cold
-    warm_history = []
-    for time_s in WARM_TIMES_S:
-        warm = guidance.solve(time_s, cold.reference(time_s).state, attitude_fixed=True, previous=cold)
-        warm_history += warm.history
-        print("  " + _solve_line(f"warm t={time_s:4.0f} s", warm), flush=True)
-    print(f"  warm re-solves, {_split_line(warm_history)}", flush=True)
+    if cold.feasible:
+        _warm_restarts(guidance, cold)
     return cold
+
+
+def _warm_restarts(guidance, previous) -> None:
+    """Warm re-solves from states along ``previous`` at :data:`WARM_TIMES_S`: a line each, their
+    split, and how many meet the acceptance (feasible within :data:`WARM_FEASIBLE_WITHIN`
+    iterations, converged within :data:`WARM_CONVERGED_WITHIN`)."""
+    history, met, walls = [], 0, []
+    for time_s in WARM_TIMES_S:
+        warm = guidance.solve(time_s, previous.reference(time_s).state, attitude_fixed=True, previous=previous)
+        history += warm.history
+        walls.append(warm.wall_time_s)
+        first = warm.first_feasible_iteration
+        met += bool(warm.converged and warm.iterations <= WARM_CONVERGED_WITHIN and first and first <= WARM_FEASIBLE_WITHIN)
+        print("  " + _solve_line(f"warm t={time_s:4.0f} s", warm), flush=True)
+    print(f"  warm re-solves, {_split_line(history)}", flush=True)
+    print(
+        f"  warm re-solves feasible within {WARM_FEASIBLE_WITHIN} and converged within {WARM_CONVERGED_WITHIN} "
+        f"iterations: {met} of {len(WARM_TIMES_S)}; wall median {np.median(walls):.2f} s, max {np.max(walls):.2f} s",
+        flush=True,
+    )
 
 
 def _solver_candidates(vehicle) -> None:
@@ -140,6 +155,9 @@ def _refinement(cold, settings, vehicle, scenario) -> None:
         if first is None:
             first = guidance_for(vehicle, scenario, case).solve(0.0, initial_state(scenario), attitude_fixed=False)
         print("  " + _solve_line(label, first), flush=True)
+    if first.feasible:
+        print("  warm re-solves along the refined nominal, with the design file's settings:", flush=True)
+        _warm_restarts(guidance_for(vehicle, scenario, settings), first)
 
 
 def _campaign(settings, vehicle, scenario) -> None:
