@@ -39,6 +39,13 @@ def nominal(guidance):
     return guidance.solve(0.0, initial_state(SCENARIO), attitude_fixed=False)
 
 
+@pytest.fixture(scope="module")
+def refined_nominal():
+    """The nominal first call with guidance/refined.toml: SCvx carried past the change rule's stall."""
+    refined = load_guidance("guidance/refined.toml")
+    return guidance_for(VEHICLE, SCENARIO, refined).solve(0.0, initial_state(SCENARIO), attitude_fixed=False)
+
+
 # ---------------------------------------------------------------------------
 # geometry helpers
 # ---------------------------------------------------------------------------
@@ -177,12 +184,11 @@ def test_nominal_solution_meets_the_acceptance(nominal):
     np.testing.assert_allclose(nominal.states[-1, 4:7], SCENARIO.target.velocity_m_s, atol=1e-4)
 
 
-def test_refinement_options_carry_the_nominal_past_where_the_change_rule_stops(nominal):
+def test_refinement_options_carry_the_nominal_past_where_the_change_rule_stops(nominal, refined_nominal):
     """The design file's "converged" nominal has stalled, not reached an optimum: with
     guidance/refined.toml (defects counted beyond the tolerances only, a bounded shrink, stopping
     only after a step inside the trust region) SCvx goes on to a solution with far more propellant."""
-    refined = load_guidance("guidance/refined.toml")
-    result = guidance_for(VEHICLE, SCENARIO, refined).solve(0.0, initial_state(SCENARIO), attitude_fixed=False)
+    result = refined_nominal
     assert result.feasible and result.converged, result.reason
     assert result.assessment.max_constraint_violation < SETTINGS.feasibility.constraint
     assert result.final_mass_kg > nominal.final_mass_kg + 500.0
@@ -241,6 +247,18 @@ def test_warm_restarts_along_the_nominal_become_feasible_within_four_iterations(
         assert warm.feasible and warm.converged, f"t = {time_s} s: {warm.reason}"
         assert warm.first_feasible_iteration <= 4, f"t = {time_s} s"
         np.testing.assert_allclose(warm.states[0], state)  # the current attitude is a boundary condition
+
+
+def test_warm_restarts_along_the_refined_nominal_meet_the_in_flight_iteration_limits(refined_nominal, guidance):
+    """From a stationary reference the design file's (in-flight) settings re-solve in few
+    iterations: feasible within 4, converged within 8, and the optimum barely moves (the final
+    mass within 1 % of the reference's; from the stalled design-file nominal it climbs by up to 2 %)."""
+    for time_s in range(10, 90, 10):
+        state = refined_nominal.reference(float(time_s)).state
+        warm = guidance.solve(float(time_s), state, attitude_fixed=True, previous=refined_nominal)
+        assert warm.feasible and warm.converged, f"t = {time_s} s: {warm.reason}"
+        assert warm.first_feasible_iteration <= 4 and warm.iterations <= 8, f"t = {time_s} s: {warm.iterations}"
+        assert warm.final_mass_kg == pytest.approx(refined_nominal.final_mass_kg, rel=0.01), f"t = {time_s} s"
 
 
 # ---------------------------------------------------------------------------
