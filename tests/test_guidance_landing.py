@@ -184,6 +184,7 @@ def test_nominal_solution_meets_the_acceptance(nominal):
     np.testing.assert_allclose(nominal.states[-1, 4:7], SCENARIO.target.velocity_m_s, atol=1e-4)
 
 
+@pytest.mark.xdist_group("refined-nominal")  # one worker solves the refined nominal for both tests
 def test_refinement_options_carry_the_nominal_past_where_the_change_rule_stops(nominal, refined_nominal):
     """The design file's "converged" nominal has stalled, not reached an optimum: with
     guidance/refined.toml (defects counted beyond the tolerances only, a bounded shrink, stopping
@@ -249,6 +250,7 @@ def test_warm_restarts_along_the_nominal_become_feasible_within_four_iterations(
         np.testing.assert_allclose(warm.states[0], state)  # the current attitude is a boundary condition
 
 
+@pytest.mark.xdist_group("refined-nominal")
 def test_warm_restarts_along_the_refined_nominal_meet_the_in_flight_iteration_limits(refined_nominal, guidance):
     """From a stationary reference the design file's (in-flight) settings re-solve in few
     iterations: feasible within 4, converged within 8, and the optimum barely moves (the final
