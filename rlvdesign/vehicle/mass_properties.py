@@ -169,27 +169,31 @@ class MassProperties:
         )
         self._axial_inertia = shell_mass * self._radius_sq
 
-    def _moments(self, mass_kg):
-        """Mass, first and second moments about the base, and their mass derivatives."""
+    def _moments(self, mass_kg, with_rates: bool):
+        """Mass (clamped), first and second moments about the base and, when asked, whether the
+        mass lay inside [m_dry, m_full] and the moments' mass derivatives (None otherwise)."""
         requested = np.asarray(mass_kg, dtype=float)
         m = np.clip(requested, self.dry_mass_kg, self.full_mass_kg)
-        inside = (requested >= self.dry_mass_kg) & (requested <= self.full_mass_kg)
         fraction = (m - self.dry_mass_kg) / self._propellant_kg
         first, second = self._dry_first_moment, self._dry_second_moment
         first_rate = second_rate = 0.0
         for column in self._columns:
             height = fraction * column.height_m
             bottom = column.bottom_station_m
-            surface = bottom + height
             column_mass = fraction * column.mass_kg
             centre = bottom + height / 2.0
             first = first + column_mass * centre
             second = second + column_mass * (self._radius_sq / 4.0 + height**2 / 12.0 + centre**2)
-            # Draining removes mass at the liquid surface, where the column top is.
-            mass_share = column.mass_kg / self._propellant_kg
-            first_rate = first_rate + mass_share * surface
-            second_rate = second_rate + mass_share * (self._radius_sq / 4.0 + surface**2)
-        return m, inside, first, second, first_rate, second_rate
+            if with_rates:
+                # Draining removes mass at the liquid surface, where the column top is.
+                surface = bottom + height
+                mass_share = column.mass_kg / self._propellant_kg
+                first_rate = first_rate + mass_share * surface
+                second_rate = second_rate + mass_share * (self._radius_sq / 4.0 + surface**2)
+        if not with_rates:
+            return m, first, second, None
+        inside = (requested >= self.dry_mass_kg) & (requested <= self.full_mass_kg)
+        return m, first, second, (inside, first_rate, second_rate)
 
     def cg_station(self, mass_kg):
         """Station of the centre of gravity x_CG(m) [m] from the base."""
@@ -239,12 +243,13 @@ class MassProperties:
             d x_CG/dm [m/kg], dJ_A/dm [m^2], dJ_N/dm [m^2], as the derivative
             methods; None unless ``with_derivatives``.
         """
-        m, inside, first, second, first_rate, second_rate = self._moments(mass_kg)
+        m, first, second, rates = self._moments(mass_kg, with_derivatives)
         cg = first / m
         values = (cg[()], (self.inertia_scale * np.full_like(m, self._axial_inertia))[()],
                   (self.inertia_scale * (second - first**2 / m))[()])
-        if not with_derivatives:
+        if rates is None:
             return values, None
+        inside, first_rate, second_rate = rates
         transverse_rate = second_rate - 2.0 * cg * first_rate + cg**2
         derivatives = (
             np.where(inside, (first_rate - cg) / m, 0.0)[()],
