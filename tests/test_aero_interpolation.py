@@ -132,6 +132,20 @@ def test_tail_first_axial_slope_is_its_derivative_and_continuous():
     assert np.max(np.abs(bilinear_left - bilinear_right)) > 0.05
 
 
+def test_tail_first_shortcuts_give_the_full_look_ups_bit_for_bit():
+    """What the rates read tail-first (c_ax without its slope, x_cp at alpha_eff = pi) equals,
+    to the last bit, the general look-ups, inside and beyond the Mach axis, for the bilinear
+    table and its spline reading."""
+    from rlvdesign.dynamics.spline_aero_table import SplineAeroTable
+
+    mach = np.concatenate([[-0.5, 0.0], np.linspace(0.05, 5.95, 99), MACH, [8.0]])
+    for table in (TABLE, TABLE.scaled(1.1, 0.9), SplineAeroTable(TABLE)):
+        c_ax, slope = table.tail_first_axial(mach, with_slope=False)
+        assert slope is None
+        assert np.array_equal(c_ax, table.tail_first_axial(mach)[0])
+        assert np.array_equal(table.tail_first_xcp(mach), table.coefficients(math.pi, mach).xcp_m)
+
+
 def test_tail_first_axial_is_held_beyond_the_mach_axis():
     c_ax, slope = TABLE.tail_first_axial(np.array([-0.5, 8.0]))
     np.testing.assert_allclose(c_ax, TABLE.cd[-1, [0, -1]], atol=1e-12)

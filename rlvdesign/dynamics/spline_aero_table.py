@@ -74,7 +74,12 @@ class SplineAeroTable:
         """:meth:`coefficients` and :meth:`gradients` together, as the bilinear table offers them."""
         return self.coefficients(alpha_eff_rad, mach), self.gradients(alpha_eff_rad, mach)
 
-    def tail_first_axial(self, mach: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    def tail_first_xcp(self, mach: ArrayLike) -> np.ndarray:
+        """Centre of pressure tail-first, :meth:`coefficients` ``(pi, mach).xcp_m`` [m]."""
+        alpha, mach, _ = self._points(np.pi, mach)
+        return self._splines[2].ev(alpha, mach)
+
+    def tail_first_axial(self, mach: ArrayLike, with_slope: bool = True) -> tuple[np.ndarray, np.ndarray | None]:
         """The table's own ``c_ax(M)`` and slope (already C1; see
         :meth:`rlvdesign.vehicle.aerodynamics.AeroTable.tail_first_axial`)."""
-        return self.table.tail_first_axial(mach)
+        return self.table.tail_first_axial(mach, with_slope)

@@ -485,7 +485,7 @@ def tail_first_axial_figure(table: AeroTable, mach: np.ndarray):
         Mach numbers at which to draw the curves [-].
     """
     fig, ax = plt.subplots(figsize=(6, 4))
-    ax.plot(mach, table.tail_first_axial(mach)[0], label="c_ax(M), monotone cubic (guidance)")
+    ax.plot(mach, table.tail_first_axial(mach, with_slope=False)[0], label="c_ax(M), monotone cubic (guidance)")
     ax.plot(mach, table.coefficients(TAIL_FIRST_ALPHA_RAD, mach).cd, "--", label="C_D(180°, M), bilinear (simulator)")
     ax.plot(table.mach, table.cd[-1], "o", ms=4, label="table nodes")
     ax.set_xlabel("Mach number M [-]")

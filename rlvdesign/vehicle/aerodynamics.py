@@ -201,6 +201,7 @@ class AeroTable:
         self._cell_terms = _bilinear_terms(np.stack([self.cd, self.cl, self.xcp_m], axis=-1))
         self._tail_first = PchipInterpolator(self.mach, self.cd[-1])
         self._tail_first_slope = self._tail_first.derivative()
+        self._tail_first_cell = _locate(self.alpha_rad, math.pi)  # alpha_eff = pi, located once
 
     # -- construction ------------------------------------------------------
 
@@ -306,7 +307,7 @@ class AeroTable:
         located = self._terms(alpha_eff_rad, mach)
         return _interpolated(*located), _interpolated_gradients(*located)
 
-    def tail_first_axial(self, mach: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    def tail_first_axial(self, mach: ArrayLike, with_slope: bool = True) -> tuple[np.ndarray, np.ndarray | None]:
         """Spherical-model axial coefficient c_ax(M) = C_D(alpha = pi, M) and its slope.
 
         A monotone piecewise-cubic Hermite interpolant (PCHIP) of the
@@ -320,17 +321,33 @@ class AeroTable:
         ----------
         mach : array_like
             Mach number [-].
+        with_slope : bool
+            Also evaluate the slope (the rates alone do not need it).
 
         Returns
         -------
         c_ax : ndarray
             Axial coefficient [-] (paper eq. 23).
-        dc_ax_dmach : ndarray
-            Its derivative w.r.t. Mach [-].
+        dc_ax_dmach : ndarray or None
+            Its derivative w.r.t. Mach [-]; None unless ``with_slope``.
         """
         mach = np.asarray(mach, dtype=float)
         clamped = np.minimum(np.maximum(mach, self.mach[0]), self.mach[-1])
+        if not with_slope:
+            return self._tail_first(clamped), None
         return self._tail_first(clamped), self._tail_first_slope(clamped) * (clamped == mach)
+
+    def tail_first_xcp(self, mach: ArrayLike) -> np.ndarray:
+        """Centre of pressure tail-first, :meth:`coefficients` ``(pi, mach).xcp_m`` [m].
+
+        Parameters
+        ----------
+        mach : array_like
+            Mach number [-].
+        """
+        m = _locate(self.mach, mach)
+        cell = self._tail_first_cell
+        return _interpolated(cell, m, self._cell_terms[cell.index, m.index]).xcp_m
 
     def _terms(self, alpha_eff_rad: ArrayLike, mach: ArrayLike) -> tuple[_Cells, _Cells, np.ndarray]:
         """Cells of both inputs and the bilinear terms of their grid cells."""
