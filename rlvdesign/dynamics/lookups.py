@@ -46,10 +46,10 @@ def _norm(direction_at_zero: tuple[float, float, float]) -> Provider:
     """Euclidean norm of a 3-vector; its gradient at zero is ``direction_at_zero``."""
 
     def provide(arguments, with_partials):
+        if not with_partials:  # the value alone broadcasts by itself
+            return (np.sqrt(sum(a * a for a in arguments)),), None
         components = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in arguments))
         norm = np.sqrt(sum(c * c for c in components))
-        if not with_partials:
-            return (norm,), None
         nonzero = norm > 0.0
         safe = np.where(nonzero, norm, 1.0)
         gradient = tuple(np.where(nonzero, c / safe, d) for c, d in zip(components, direction_at_zero))
@@ -61,9 +61,9 @@ def _norm(direction_at_zero: tuple[float, float, float]) -> Provider:
 def _tail_first_aero(table) -> Provider:
     def provide(arguments, with_partials):
         (mach,) = arguments
-        axial, axial_slope = table.tail_first_axial(mach)
+        axial, axial_slope = table.tail_first_axial(mach, with_partials)
         if not with_partials:
-            return (axial, table.coefficients(math.pi, mach).xcp_m), None
+            return (axial, table.tail_first_xcp(mach)), None
         coefficients, gradients = table.coefficients_and_gradients(math.pi, mach)
         return (axial, coefficients.xcp_m), ((axial_slope,), (gradients.xcp_mach,))
 
