@@ -240,14 +240,33 @@ def test_per_interval_defects_agree_with_an_independent_integrator(nominal, guid
         np.testing.assert_allclose(defect[1:7], nominal.assessment.defects[k, 1:7], atol=1e-3)
 
 
-def test_warm_restarts_along_the_nominal_become_feasible_within_four_iterations(nominal, guidance):
+@pytest.fixture(scope="module")
+def warm_restarts(nominal, guidance):
+    """(t, state, re-solve) from states along the nominal at t = 10, 20, ..., 80 s."""
+    restarts = []
     for time_s in range(10, 90, 10):
         state = nominal.reference(float(time_s)).state
-        warm = guidance.solve(float(time_s), state, attitude_fixed=True, previous=nominal)
+        restarts.append((time_s, state, guidance.solve(float(time_s), state, attitude_fixed=True, previous=nominal)))
+    return restarts
+
+
+@pytest.mark.xdist_group("nominal-warm-restarts")  # one worker re-solves them once for both tests
+def test_warm_restarts_along_the_nominal_become_feasible_within_four_iterations(warm_restarts):
+    for time_s, state, warm in warm_restarts:
         assert warm.initialisation == "time-shifted"
         assert warm.feasible and warm.converged, f"t = {time_s} s: {warm.reason}"
         assert warm.first_feasible_iteration <= 4, f"t = {time_s} s"
         np.testing.assert_allclose(warm.states[0], state)  # the current attitude is a boundary condition
+
+
+@pytest.mark.xdist_group("nominal-warm-restarts")
+@pytest.mark.xfail(
+    reason="acceptance not met yet: along the design file's nominal, a stall, the restarts at t = 20 and 30 s "
+    "take 9 and 10 iterations (m_f still climbing); along the refined nominal all eight converge within 8",
+    strict=True,
+)
+def test_warm_restarts_along_the_nominal_converge_within_eight_iterations(warm_restarts):
+    assert [warm.iterations for _, _, warm in warm_restarts if warm.iterations > 8] == []
 
 
 @pytest.mark.xdist_group("refined-nominal")
