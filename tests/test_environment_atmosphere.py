@@ -167,3 +167,14 @@ def test_properties_located_once_equal_the_single_quantities():
     np.testing.assert_allclose(slopes[2], sound_slope, rtol=1e-14, atol=0.0)
     assert slopes[2][0] == 0.0 and slopes[2][-1] == 0.0
     assert dispersed.properties(grid)[1] is None
+
+
+def test_values_alone_are_the_values_with_slopes_bit_for_bit():
+    """The rates path looks the three tables up together; the Jacobian path one by one."""
+    dispersed = Atmosphere(density_scale=1.1, pressure_scale=0.95)
+    settings = load_environment().atmosphere
+    grid = np.linspace(settings.min_altitude_m - 800.0, settings.max_altitude_m + 3000.0, 99).reshape(9, 11)
+    alone, _ = dispersed.properties(grid)
+    with_slopes, _ = dispersed.properties(grid, with_slopes=True)
+    for value, reference in zip(alone, with_slopes):
+        assert value.shape == grid.shape and np.array_equal(value, reference)

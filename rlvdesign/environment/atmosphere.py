@@ -97,6 +97,23 @@ class _ExpCubic:
             return value, None
         return value, np.where(inside, value * _cubic_slope(coefficients, offset), 0.0)
 
+    @staticmethod
+    def together(located: tuple[np.ndarray, np.ndarray, np.ndarray], coefficients: np.ndarray) -> np.ndarray:
+        """``exp(p)`` of several tables on the same nodes at once, values only.
+
+        ``coefficients`` stacks the tables' coefficients, shape (n - 1, tables, 4)
+        (:meth:`stack`); the result has the altitudes' shape plus one axis of
+        tables, each entry what :meth:`at` gives for its table.
+        """
+        index, offset, _ = located
+        rows = coefficients[index]
+        return np.exp(_cubic((rows[..., 0], rows[..., 1], rows[..., 2], rows[..., 3]), offset[..., None]))
+
+    @staticmethod
+    def stack(tables: tuple[_ExpCubic, ...]) -> np.ndarray:
+        """The coefficients of tables on the same nodes side by side, for :meth:`together`."""
+        return np.stack([table._coefficients for table in tables], axis=-2)
+
     def value(self, h):
         """``exp(p(h))`` for a scalar or an array of altitudes [m]."""
         if isinstance(h, (float, int)):
@@ -261,6 +278,7 @@ class Atmosphere:
         self.density_scale = float(density_scale)
         self.pressure_scale = float(pressure_scale)
         self._density, self._pressure, self._speed_of_sound = _standard_tables(self.settings)
+        self._all_three = _ExpCubic.stack((self._density, self._pressure, self._speed_of_sound))
 
     def density(self, h):
         """Air density rho(h) [kg/m^3] at geometric altitude ``h`` [m]."""
@@ -302,12 +320,13 @@ class Atmosphere:
             tabulated range, as the derivative methods; None unless ``with_slopes``.
         """
         located = self._density.interval(np.asarray(h, dtype=float))  # the three tables share their nodes
-        standard_density, density_slope = self._density.at(located, with_slopes)
-        standard_pressure, pressure_slope = self._pressure.at(located, with_slopes)
+        if not with_slopes:  # the three looked up together
+            standard = _ExpCubic.together(located, self._all_three)
+            return (self.density_scale * standard[..., 0], self.pressure_scale * standard[..., 1], standard[..., 2]), None
+        standard_density, density_slope = self._density.at(located, with_slope=True)
+        standard_pressure, pressure_slope = self._pressure.at(located, with_slope=True)
         density, pressure = self.density_scale * standard_density, self.pressure_scale * standard_pressure
         values = (density, pressure, self._speed_of_sound.at(located, with_slope=False)[0])
-        if not with_slopes:
-            return values, None
         density_slope, pressure_slope = self.density_scale * density_slope, self.pressure_scale * pressure_slope
         # Ideal gas, a^2 = kappa P / rho: d ln a = (d ln P - d ln rho) / 2, free of the dispersion scales.
         sound_slope = values[2] * (pressure_slope / pressure - density_slope / density) / 2
