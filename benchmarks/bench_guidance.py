@@ -146,18 +146,22 @@ def _solver_candidates(vehicle) -> None:
 
 
 def _refinement(cold, settings, vehicle, scenario) -> None:
-    """The design file's nominal first call beside the one of :data:`REFINEMENT_FILE`.
+    """The design file's nominal first call beside the one of :data:`REFINEMENT_FILE`, then the
+    warm re-solves along the refined solution with the design file's settings.
 
     ``cold`` is the design file's call when already solved at its K (else None).
     """
     print(f"nominal first call, K = {settings.nodes}, the design file against {REFINEMENT_FILE}:", flush=True)
-    for label, case, first in (("design file", settings, cold), ("refined", load_guidance(REFINEMENT_FILE), None)):
-        if first is None:
-            first = guidance_for(vehicle, scenario, case).solve(0.0, initial_state(scenario), attitude_fixed=False)
-        print("  " + _solve_line(label, first), flush=True)
-    if first.feasible:
+    design = guidance_for(vehicle, scenario, settings)
+    if cold is None:
+        cold = design.solve(0.0, initial_state(scenario), attitude_fixed=False)
+    refined_settings = load_guidance(REFINEMENT_FILE)
+    refined = guidance_for(vehicle, scenario, refined_settings).solve(0.0, initial_state(scenario), attitude_fixed=False)
+    print("  " + _solve_line("design file", cold), flush=True)
+    print("  " + _solve_line("refined", refined), flush=True)
+    if refined.feasible:
         print("  warm re-solves along the refined nominal, with the design file's settings:", flush=True)
-        _warm_restarts(guidance_for(vehicle, scenario, settings), first)
+        _warm_restarts(design, refined)
 
 
 def _campaign(settings, vehicle, scenario) -> None:
