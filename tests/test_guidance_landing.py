@@ -20,7 +20,7 @@ from rlvdesign.guidance.landing import QUATERNION, VELOCITY, body_axis, body_axi
 from rlvdesign.guidance.models import guidance_for, initial_state
 from rlvdesign.guidance.point_mass import body_rates, lift, shortest_arc
 from rlvdesign.guidance.problem import Trajectory
-from rlvdesign.guidance.robustness import dispersed_start
+from rlvdesign.guidance.robustness import dispersed_start, solve_cases
 from rlvdesign.guidance.subproblem import SubproblemSolution, build_subproblem
 
 SETTINGS = load_guidance()
@@ -406,6 +406,21 @@ def test_dispersed_starts_are_seeded_and_within_their_ranges():
     assert len({s.dispersion.thrust for s in starts}) == 50
 
 
+@pytest.mark.slow
+def test_cases_solved_on_worker_processes_equal_those_solved_here():
+    """A seed fixes a case: two worker processes return the serial solves, bit for bit, in seed order."""
+    seeds = (3, 1)
+    dispersions = load_dispersions()
+    here = solve_cases(seeds, VEHICLE, SCENARIO, SETTINGS, dispersions, workers=1)
+    there = solve_cases(seeds, VEHICLE, SCENARIO, SETTINGS, dispersions, workers=2)
+    assert [start.seed for start, _ in there] == list(seeds)
+    for (start, serial), (_, parallel) in zip(here, there):
+        assert parallel.iterations == serial.iterations, start.seed
+        np.testing.assert_array_equal(parallel.states, serial.states)
+        np.testing.assert_array_equal(parallel.controls, serial.controls)
+    assert here[0][1].final_mass_kg != here[1][1].final_mass_kg  # two different cases
+
+
 def test_guide_command_writes_the_json_summary(tmp_path, capsys):
     path = tmp_path / "out" / "guide.json"
     code = guide_main(["--scenario", "scenarios/nominal.toml", "--nodes", "20", "--json", str(path)])
@@ -435,13 +450,8 @@ def test_guide_command_reports_design_file_errors(tmp_path, capsys):
 def test_robustness_subset_meets_the_acceptance_rates():
     """Dispersed starts (+-2 km, +-50 m/s, +-2 % mass, Table 7 model dispersions):
     at least 99 % feasible within 15 iterations and 90 % converged within i_max."""
-    from rlvdesign.guidance.robustness import solve_case
-
-    dispersions = load_dispersions()
-    results = [
-        solve_case(dispersed_start(seed, SCENARIO, SETTINGS, dispersions), VEHICLE, SCENARIO, SETTINGS)
-        for seed in range(SETTINGS.robustness.test_cases)
-    ]
+    solved = solve_cases(range(SETTINGS.robustness.test_cases), VEHICLE, SCENARIO, SETTINGS, load_dispersions())
+    results = [result for _, result in solved]
     on_time = [r.feasible and r.first_feasible_iteration <= 15 for r in results]
     assert np.mean(on_time) >= 0.99
     assert np.mean([r.converged for r in results]) >= 0.90

@@ -5,15 +5,19 @@ velocity per axis, mass relative; ``[robustness]`` of ``guidance.toml``) and
 the guidance model by the model dispersions of ``dispersions.toml`` (paper
 Table 7: inertia, thrust, density, pressure, drag and lift coefficients).
 Table 7's own state dispersions (lateral velocity, mass) are replaced by the
-wider per-axis ranges of ``[robustness]``. A seed fixes a case completely.
+wider per-axis ranges of ``[robustness]``. A seed fixes a case completely, so
+:func:`solve_cases` gives the same results serially or on worker processes.
 """
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
+from typing import Iterable
 
 import numpy as np
 
+from ..campaigns.executors import open_executor
 from ..designs import Dispersions, GuidanceSettings, Scenario, Vehicle
 from .landing import MASS, POSITION, VELOCITY
 from .models import ModelDispersion, guidance_for, initial_state
@@ -74,3 +78,33 @@ def solve_case(
     """Cold guidance solve of one case (first call: the attitude is free)."""
     guidance = guidance_for(vehicle, scenario, settings, start.dispersion)
     return guidance.solve(0.0, start.state, attitude_fixed=False)
+
+
+def solve_cases(
+    seeds: Iterable[int],
+    vehicle: Vehicle,
+    scenario: Scenario,
+    settings: GuidanceSettings,
+    dispersions: Dispersions,
+    workers: int = 1,
+) -> list[tuple[DispersedStart, GuidanceResult]]:
+    """Cold solves of the cases of ``seeds``, in their order.
+
+    Parameters
+    ----------
+    seeds : iterable of int
+    vehicle, scenario, settings, dispersions
+        As for :func:`dispersed_start` and :func:`solve_case`.
+    workers : int
+        Local worker processes (:func:`~rlvdesign.campaigns.executors.open_executor`);
+        1 solves in this process.
+
+    Returns
+    -------
+    list of (DispersedStart, GuidanceResult)
+    """
+    starts = [dispersed_start(seed, scenario, settings, dispersions) for seed in seeds]
+    solve = functools.partial(solve_case, vehicle=vehicle, scenario=scenario, settings=settings)
+    with open_executor(workers) as executor:
+        results = list(executor.executor.map(solve, starts))
+    return list(zip(starts, results))
