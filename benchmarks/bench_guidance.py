@@ -14,13 +14,15 @@ solver's share and the solution it lands on (m_f, t_f) side by side. Then the no
 call with ``guidance/refined.toml`` beside the design file's: how far past the change rule's
 stall SCvx goes, and what it costs; and the warm re-solves along the refined solution with the
 design file's (in-flight) settings, which start from a stationary reference. Then the robustness
-campaign of ``[robustness]`` in ``guidance.toml`` at the design file's K:
+campaign of ``[robustness]`` in ``guidance.toml`` at the design file's K, then
+the same on the held-out seeds that follow it (no setting was chosen on them):
 both rates (and how many cases needed a fallback lift), every case a fallback
-lift rescued, and every failure with its seed and reason. Solver times include
+lift rescued, and every failure with its seed, reason and model dispersion. Solver times include
 the first call's initialisation (point-mass solve, lifts given up on, homotopy).
 
 Run with ``python -m benchmarks guidance`` (or ``make bench``). Pass
-``GUIDANCE_BENCH_CASES=N`` in the environment to run the first N cases only.
+``GUIDANCE_BENCH_CASES=N`` in the environment to run the first N cases of each campaign only,
+``GUIDANCE_BENCH_WORKERS=W`` to solve the cases on W processes (default: one per core).
 """
 
 from __future__ import annotations
@@ -33,7 +35,7 @@ import numpy as np
 
 from rlvdesign.designs import load_dispersions, load_guidance, load_scenario, load_vehicle
 from rlvdesign.guidance.models import guidance_for, initial_state
-from rlvdesign.guidance.robustness import dispersed_start, solve_case
+from rlvdesign.guidance.robustness import solve_cases
 
 #: Flight times of the warm re-solves [s].
 WARM_TIMES_S = tuple(float(t) for t in range(10, 90, 10))
@@ -164,16 +166,28 @@ def _refinement(cold, settings, vehicle, scenario) -> None:
         _warm_restarts(design, refined)
 
 
-def _campaign(settings, vehicle, scenario) -> None:
+def _campaigns(settings, vehicle, scenario) -> None:
+    """The robustness campaign, then the held-out seeds after it (``[robustness]``)."""
     dispersions = load_dispersions()
-    cases = int(os.environ.get("GUIDANCE_BENCH_CASES", settings.robustness.cases))
+    robustness = settings.robustness
+    cases = int(os.environ.get("GUIDANCE_BENCH_CASES", robustness.cases))
+    held_out = min(cases, robustness.held_out_cases)
+    workers = int(os.environ.get("GUIDANCE_BENCH_WORKERS", os.cpu_count() or 1))
+    runs = [("robustness", range(cases))]
+    if held_out:
+        runs.append(("held out", range(robustness.cases, robustness.cases + held_out)))
+    for title, seeds in runs:
+        start = time.perf_counter()
+        solved = solve_cases(seeds, vehicle, scenario, settings, dispersions, workers)
+        _campaign(title, solved, settings, time.perf_counter() - start, workers)
+
+
+def _campaign(title, solved, settings, elapsed_s, workers) -> None:
+    """Both rates of ``solved`` (dispersed start, result) pairs, the fallback rescues and every failure."""
+    cases = len(solved)
     feasible = first_guess = converged = on_boundary = 0
     failures, fallbacks = [], []
-    walls = []
-    for seed in range(cases):
-        start = dispersed_start(seed, scenario, settings, dispersions)
-        result = solve_case(start, vehicle, scenario, settings)
-        walls.append(result.wall_time_s)
+    for start, result in solved:
         on_time = result.feasible and result.first_feasible_iteration is not None and (
             result.first_feasible_iteration <= FEASIBLE_WITHIN
         )
@@ -182,30 +196,33 @@ def _campaign(settings, vehicle, scenario) -> None:
         converged += result.converged
         on_boundary += result.stopped_on_boundary
         if not (on_time and result.converged):
-            failures.append((seed, result))
+            failures.append((start, result))
         elif result.attempts > 1:
-            fallbacks.append((seed, result))
+            fallbacks.append((start, result))
+    walls = [result.wall_time_s for _, result in solved]
+    seeds = [start.seed for start, _ in solved]
     print(
-        f"robustness, K = {settings.nodes}, {cases} seeded cases: feasible within {FEASIBLE_WITHIN} iterations "
-        f"{100.0 * feasible / cases:.1f} % ({100.0 * first_guess / cases:.1f} % from the first guess, the rest "
-        f"after first guesses given up at iteration {settings.point_mass.fallback_after}), converged within "
-        f"i_max = {settings.max_iterations} {100.0 * converged / cases:.1f} % ({on_boundary} of them on a step "
-        f"the trust region cut short); wall per case median "
-        f"{np.median(walls):.2f} s, max {np.max(walls):.2f} s",
+        f"{title}, K = {settings.nodes}, {cases} seeded cases ({min(seeds)}-{max(seeds)}): feasible within "
+        f"{FEASIBLE_WITHIN} iterations {100.0 * feasible / cases:.1f} % ({100.0 * first_guess / cases:.1f} % from "
+        f"the first guess, the rest after first guesses given up at iteration {settings.point_mass.fallback_after}), "
+        f"converged within i_max = {settings.max_iterations} {100.0 * converged / cases:.1f} % ({on_boundary} of "
+        f"them on a step the trust region cut short); wall per case median {np.median(walls):.2f} s, max "
+        f"{np.max(walls):.2f} s ({elapsed_s:.0f} s on {workers} worker processes)",
         flush=True,
     )
-    for seed, result in fallbacks:
+    for start, result in fallbacks:
         print(
-            f"  seed {seed:3d}: passed from first guess {result.attempts} after {len(result.initialisation_history)} "
+            f"  seed {start.seed:3d}: passed from first guess {result.attempts} after {len(result.initialisation_history)} "
             f"earlier subproblems, {result.wall_time_s:.2f} s: {result.initialisation}",
             flush=True,
         )
-    for seed, result in failures:
+    for start, result in failures:
+        model = start.dispersion
         print(
-            f"  seed {seed:3d}: feasible {result.feasible} (first at {result.first_feasible_iteration}), "
+            f"  seed {start.seed:3d}: feasible {result.feasible} (first at {result.first_feasible_iteration}), "
             f"converged {result.converged}, {result.iterations} iterations of first guess {result.attempts}, "
-            f"m_f {result.final_mass_kg:.0f} kg, "
-            f"first guess {result.initialisation}: {result.reason}",
+            f"m_f {result.final_mass_kg:.0f} kg; model x{model.density:.3f} density, x{model.drag:.3f} drag, "
+            f"x{model.thrust:.3f} thrust; first guess {result.initialisation}: {result.reason}",
             flush=True,
         )
 
@@ -216,7 +233,7 @@ def main() -> None:
     cold = {nodes: _nodes(nodes, settings, vehicle, scenario) for nodes in (50, 100)}
     _solver_candidates(vehicle)
     _refinement(cold.get(settings.nodes), settings, vehicle, scenario)
-    _campaign(settings, vehicle, scenario)
+    _campaigns(settings, vehicle, scenario)
 
 
 if __name__ == "__main__":

@@ -433,6 +433,12 @@ class RobustnessCampaign:
     mass_half_width: float = quantity(low=0.0, high=0.5, doc="relative")
     cases: int = quantity(low=1, high=100000, doc="benchmark campaign")
     test_cases: int = quantity(low=1, high=100000, doc="subset run by the tests")
+    held_out_cases: int = quantity(
+        low=0,
+        high=100000,
+        default=0,
+        doc="benchmark cases on the seeds after the campaign's, which no setting was chosen on",
+    )
 
 
 @dataclass(frozen=True)
