@@ -113,7 +113,7 @@ def test_a_guidance_setting_the_reference_does_not_use_keeps_the_designs(copy):
     """Only the [robustness] campaign size changes: the reference solves byte for byte as before,
     so the tables keep every slot and take the new digests; a copy is current again."""
     before = {name: load_gain_table(copy / "gains" / name) for name in ("tvc.toml", "control-moment.toml")}
-    substitute(copy / "guidance.toml", "cases = 200", "cases = 100")
+    substitute(copy / "guidance.toml", "\ncases = 200", "\ncases = 100")
     assert check(io.StringIO(), designs_dir=copy) == 1
 
     run = regenerate(1, progress=False, stream=io.StringIO(), designs_dir=copy)
