@@ -122,8 +122,7 @@ def _warm_restarts(guidance, previous) -> None:
         warm = guidance.solve(time_s, previous.reference(time_s).state, attitude_fixed=True, previous=previous)
         history += warm.history
         walls.append(warm.wall_time_s)
-        first = warm.first_feasible_iteration
-        met += bool(warm.converged and warm.iterations <= WARM_CONVERGED_WITHIN and first and first <= WARM_FEASIBLE_WITHIN)
+        met += warm.feasible_within(WARM_FEASIBLE_WITHIN) and warm.converged and warm.iterations <= WARM_CONVERGED_WITHIN
         print("  " + _solve_line(f"warm t={time_s:4.0f} s", warm), flush=True)
     print(f"  warm re-solves, {_split_line(history)}", flush=True)
     print(
@@ -188,9 +187,7 @@ def _campaign(title, solved, settings, elapsed_s, workers) -> None:
     feasible = first_guess = converged = on_boundary = 0
     failures, fallbacks = [], []
     for start, result in solved:
-        on_time = result.feasible and result.first_feasible_iteration is not None and (
-            result.first_feasible_iteration <= FEASIBLE_WITHIN
-        )
+        on_time = result.feasible_within(FEASIBLE_WITHIN)
         feasible += on_time
         first_guess += on_time and result.attempts == 1
         converged += result.converged

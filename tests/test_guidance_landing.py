@@ -180,6 +180,14 @@ def test_nominal_solution_meets_the_acceptance(nominal):
     defects = np.abs(nominal.assessment.defects)
     assert defects[:, 1:4].max() < 1.0 and defects[:, 4:7].max() < 0.1
     assert nominal.final_mass_kg > VEHICLE.mass.dry_mass_kg
+
+
+def test_feasible_within_counts_the_first_feasible_iteration_of_a_feasible_result(nominal):
+    first = nominal.first_feasible_iteration
+    assert nominal.feasible_within(first) and nominal.feasible_within(first + 1)
+    assert not nominal.feasible_within(first - 1)
+    assert not dataclasses.replace(nominal, feasible=False).feasible_within(first)
+    assert not dataclasses.replace(nominal, first_feasible_iteration=None).feasible_within(1000)
     np.testing.assert_allclose(nominal.states[-1, 1:4], SCENARIO.target.position_m, atol=1e-3)
     np.testing.assert_allclose(nominal.states[-1, 4:7], SCENARIO.target.velocity_m_s, atol=1e-4)
 
@@ -452,6 +460,6 @@ def test_robustness_subset_meets_the_acceptance_rates():
     at least 99 % feasible within 15 iterations and 90 % converged within i_max."""
     solved = solve_cases(range(SETTINGS.robustness.test_cases), VEHICLE, SCENARIO, SETTINGS, load_dispersions())
     results = [result for _, result in solved]
-    on_time = [r.feasible and r.first_feasible_iteration <= 15 for r in results]
+    on_time = [r.feasible_within(15) for r in results]
     assert np.mean(on_time) >= 0.99
     assert np.mean([r.converged for r in results]) >= 0.90

@@ -134,6 +134,11 @@ class GuidanceResult:
         """Subproblems solved by the SCvx run that made this reference."""
         return len(self.history)
 
+    def feasible_within(self, iterations: int) -> bool:
+        """Feasible, and first so at iteration ``iterations`` or earlier of its SCvx run."""
+        first = self.first_feasible_iteration
+        return self.feasible and first is not None and first <= iterations
+
     @property
     def solver_time_s(self) -> float:
         """Summed conic-solver time of the whole call, initialisation included [s]."""
