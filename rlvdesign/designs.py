@@ -441,6 +441,31 @@ class RobustnessCampaign:
     )
 
 
+#: Guidance-model multipliers a continuation may start from at 1 (the thrust one acts on T_max).
+CONTINUABLE_MULTIPLIERS = ("density", "pressure", "inertia", "drag", "lift")
+
+
+@dataclass(frozen=True)
+class ModelContinuation:
+    """Last resort of a first call whose guidance model carries dispersion multipliers."""
+
+    weights: tuple[float, ...] = quantity(
+        low=0.0,
+        high=1.0,
+        low_open=True,
+        high_open=True,
+        default=(),
+        doc="blend weights from the model with the multipliers at 1 to the dispersed one, solved in turn (empty: none)",
+    )
+    multipliers: tuple[str, ...] = quantity(
+        default=("density", "drag"), doc=f"the multipliers set to 1 in the model it starts from: any of {', '.join(CONTINUABLE_MULTIPLIERS)}"
+    )
+
+    def validate(self, check: Check) -> None:
+        unknown = [name for name in self.multipliers if name not in CONTINUABLE_MULTIPLIERS]
+        check(not unknown, "multipliers", f"{', '.join(map(repr, unknown))} not among {', '.join(CONTINUABLE_MULTIPLIERS)}")
+
+
 @dataclass(frozen=True)
 class PublishedGuidance:
     """The paper's Table 3 / Figure 7 choices, kept for comparison runs."""
@@ -477,6 +502,9 @@ class GuidanceSettings:
         high=1.0,
         default=(),
         doc="first call with a table model: blend weights from the spherical model, solved in turn (empty: no homotopy)",
+    )
+    continuation: ModelContinuation = quantity(
+        default=ModelContinuation(), doc="first calls with a dispersed model that no first guess makes feasible"
     )
     aerodynamic_table_interpolation: str = quantity(
         choices=("bilinear", "bicubic-spline"),

@@ -136,21 +136,31 @@ def test_missing_and_unknown_keys(tmp_path):
 
 
 @pytest.mark.parametrize(
-    "point_mass, key, fragment",
+    "table, entries, key, fragment",
     [
-        ({"fallback_max_iterations": [40]}, "point_mass.fallback_max_iterations", "one entry per"),
-        ({"fallback_max_iterations": [40.5, 20]}, "point_mass.fallback_max_iterations", "expected an integer"),
-        ({"fallback_align_thrust_above_n": [0.0]}, "point_mass.fallback_align_thrust_above_n", "accepted range"),
-        ({"fallback_after": 0}, "point_mass.fallback_after", "accepted range"),
+        ("point_mass", {"fallback_max_iterations": [40]}, "point_mass.fallback_max_iterations", "one entry per"),
+        ("point_mass", {"fallback_max_iterations": [40.5, 20]}, "point_mass.fallback_max_iterations", "expected an integer"),
+        ("point_mass", {"fallback_align_thrust_above_n": [0.0]}, "point_mass.fallback_align_thrust_above_n", "accepted range"),
+        ("point_mass", {"fallback_after": 0}, "point_mass.fallback_after", "accepted range"),
+        ("continuation", {"weights": [1.0]}, "continuation.weights", "accepted range"),
+        ("continuation", {"weights": [0.0]}, "continuation.weights", "accepted range"),
+        ("continuation", {"multipliers": ["density", "thrust"]}, "continuation.multipliers", "'thrust' not among"),
     ],
 )
-def test_bad_fallback_first_guesses_name_file_and_key(tmp_path, point_mass, key, fragment):
+def test_bad_first_call_fallbacks_name_file_and_key(tmp_path, table, entries, key, fragment):
     doc = copy.deepcopy(GUIDANCE_DOC)
-    doc["point_mass"].update(point_mass)
+    doc[table].update(entries)
     with pytest.raises(DesignError) as err:
         load(GuidanceSettings, tmp_path / "guidance.toml", data=doc)
     assert key in str(err.value) and "guidance.toml" in str(err.value)
     assert fragment in str(err.value)
+
+
+def test_continuation_is_optional_and_off_without_its_table(tmp_path):
+    doc = copy.deepcopy(GUIDANCE_DOC)
+    del doc["continuation"]
+    settings = load(GuidanceSettings, tmp_path / "guidance.toml", data=doc)
+    assert settings.continuation.weights == ()
 
 
 def test_dry_mass_above_initial_mass_is_rejected(tmp_path):

@@ -17,7 +17,7 @@ from rlvdesign.guidance.cli import guide_main
 from rlvdesign.guidance.discretisation import discretise
 from rlvdesign.guidance.initial_guess import straight_line, time_shifted
 from rlvdesign.guidance.landing import QUATERNION, VELOCITY, body_axis, body_axis_jacobian
-from rlvdesign.guidance.models import guidance_for, initial_state
+from rlvdesign.guidance.models import ModelDispersion, guidance_for, initial_state
 from rlvdesign.guidance.point_mass import body_rates, lift, shortest_arc
 from rlvdesign.guidance.problem import Trajectory
 from rlvdesign.guidance.robustness import dispersed_start, solve_cases
@@ -339,6 +339,43 @@ def test_a_lift_not_feasible_by_fallback_after_gives_way_to_the_next():
     assert result.solver_time_s > sum(it.solver_time_s for it in result.history)
 
 
+def test_only_a_dispersed_guidance_model_gets_a_continuation_start_with_its_multipliers_undone():
+    """The nominal model (every flight's guidance with guidance_model = "nominal") has none; a
+    model with density, drag and inertia dispersed starts from one with density and drag at 1
+    (the [continuation] multipliers) and the inertia kept."""
+    assert guidance_for(VEHICLE, SCENARIO, SETTINGS).continuation_start is None
+    dispersed = ModelDispersion(density=1.15, drag=1.12, inertia=1.05)
+    start = guidance_for(VEHICLE, SCENARIO, SETTINGS, dispersed).continuation_start
+    kept = guidance_for(VEHICLE, SCENARIO, SETTINGS, ModelDispersion(inertia=1.05)).dynamics
+    nominal = guidance_for(VEHICLE, SCENARIO, SETTINGS).dynamics
+    x = initial_state(SCENARIO)[None, :]
+    x[0, QUATERNION] = shortest_arc(np.array([[0.6, 0.8, 0.0]]))[0]  # off the flow: an aerodynamic moment
+    x[0, 11:14] = [0.0, 0.05, 0.02]
+    u = np.array([[3e5, 2e4, -1e4]])
+    np.testing.assert_array_equal(start.rates(x, u), kept.rates(x, u))
+    assert not np.allclose(start.rates(x, u)[0, 11:14], nominal.rates(x, u)[0, 11:14])
+
+
+def test_a_dispersed_start_no_first_guess_makes_feasible_is_continued_from_the_nominal_atmosphere():
+    """Seed 12 (density x1.16, drag x1.14) from the first lift alone: not feasible by
+    fallback_after, then solved with density and drag at 1 and blended back at w = 0.5; the final
+    solve is feasible within 15 iterations, and the given-up lift counts as initialisation."""
+    options = dataclasses.replace(
+        SETTINGS.point_mass, fallback_align_thrust_above_n=(), fallback_initial_time_of_flight_s=(), fallback_max_iterations=()
+    )
+    settings = dataclasses.replace(SETTINGS, point_mass=options)
+    start = dispersed_start(12, SCENARIO, settings, load_dispersions())
+    assert start.dispersion.density > 1.15 and start.dispersion.drag > 1.14
+    result = guidance_for(VEHICLE, SCENARIO, settings, start.dispersion).solve(0.0, start.state, attitude_fixed=False)
+    assert result.feasible_within(15), result.reason
+    assert "not feasible; then" in result.initialisation
+    assert "continuation from nominal density and drag (w = 0 in" in result.initialisation
+    assert result.attempts == 2
+    runs = np.diff([i for i, it in enumerate(result.initialisation_history) if it.index == 1] + [len(result.initialisation_history)])
+    # 3-DoF solve, the lift given up on, then the continuation's 3-DoF solve, w = 0 and w = 0.5
+    assert len(runs) == 5 and runs[1] == options.fallback_after
+
+
 def test_warm_restarts_use_the_warm_reject_ratio_and_first_calls_the_cold_one(nominal, monkeypatch):
     from rlvdesign.guidance import guidance as guidance_module
 
@@ -454,10 +491,10 @@ def test_guide_command_reports_design_file_errors(tmp_path, capsys):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="acceptance not met yet: 19 of the first 20 cases feasible within 15 iterations and converged (seed 12 is one of the 3 in 200 that no first guess makes feasible; measured)", strict=False)
 def test_robustness_subset_meets_the_acceptance_rates():
     """Dispersed starts (+-2 km, +-50 m/s, +-2 % mass, Table 7 model dispersions):
-    at least 99 % feasible within 15 iterations and 90 % converged within i_max."""
+    at least 99 % feasible within 15 iterations and 90 % converged within i_max (seed 12
+    passes through the continuation only)."""
     solved = solve_cases(range(SETTINGS.robustness.test_cases), VEHICLE, SCENARIO, SETTINGS, load_dispersions())
     results = [result for _, result in solved]
     on_time = [r.feasible_within(15) for r in results]

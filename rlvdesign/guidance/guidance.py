@@ -61,6 +61,10 @@ class Guidance:
         The model a first call starts from when ``homotopy_weights`` is set
         (the paper's spherical model): solved first, then blended into
         ``dynamics`` (:mod:`.homotopy`).
+    continuation_start : Dynamics, optional
+        ``dynamics`` with the ``[continuation] multipliers`` of its dispersion
+        at 1: a first call that no first guess makes feasible solves it and
+        blends it into ``dynamics`` at ``[continuation] weights``.
     """
 
     def __init__(
@@ -73,9 +77,11 @@ class Guidance:
         target_velocity_m_s,
         backend: Callable[[Subproblem], SubproblemSolution] | None = None,
         homotopy_start: Dynamics | None = None,
+        continuation_start: Dynamics | None = None,
     ):
         self.dynamics = dynamics
         self.homotopy_start = homotopy_start
+        self.continuation_start = continuation_start
         self.atmosphere = atmosphere
         self.settings = settings
         self.dry_mass_kg = float(dry_mass_kg)
@@ -159,13 +165,17 @@ class Guidance:
         """
         start = time.perf_counter()
         problem = self.problem(state, attitude_fixed)
-        if previous is None and self.homotopy_start is not None and self.settings.homotopy_weights:
-            run = self._homotopy(state, attitude_fixed)
-        elif previous is None:
-            run = self._cold(problem)
-        else:
+        if previous is not None:
             guess = time_shifted(previous.times_s, previous.states, previous.controls, time_s, problem.initial_state, self.settings.nodes)
             run = _Run(self._scvx(problem, guess, algorithm=self.settings.scvx.warm()), "time-shifted", (), 1)
+        else:
+            continued = self.continuation_start is not None and bool(self.settings.continuation.weights)
+            if self.homotopy_start is not None and self.settings.homotopy_weights:
+                run = self._homotopy(state, attitude_fixed, self.homotopy_start, self.settings.homotopy_weights, "homotopy from the spherical model")
+            else:
+                run = self._cold(problem, last_gives_up=continued)
+            if continued and not run.outcome.feasible:
+                run = self._continued(state, attitude_fixed, run)
         outcome = run.outcome
         trajectory = outcome.trajectory
         reason = outcome.reason
@@ -195,7 +205,7 @@ class Guidance:
         algorithm = self.settings.scvx if algorithm is None else algorithm
         return solve_scvx(problem, guess, algorithm, self.settings.max_iterations, self.tolerances(problem), self.backend, feasible_by)
 
-    def _cold(self, problem: LandingProblem, guess_problem: LandingProblem | None = None) -> _Run:
+    def _cold(self, problem: LandingProblem, guess_problem: LandingProblem | None = None, last_gives_up: bool = False) -> _Run:
         """SCvx from the first guess of ``guess_problem`` (default ``problem``), without a previous solution.
 
         With ``initialisation = "point-mass"`` the 3-DoF solution is lifted with
@@ -203,7 +213,8 @@ class Guidance:
         by ``fallback_after`` iterations, each ``fallback_align_thrust_above_n``
         is lifted and tried in turn, then the same lifts of each fallback 3-DoF
         solve (``fallback_initial_time_of_flight_s``, ``fallback_max_iterations``);
-        the last first guess runs to i_max.
+        the last first guess runs to i_max, or is given up on like the others
+        when ``last_gives_up`` (a continuation follows).
         """
         guess_problem = problem if guess_problem is None else guess_problem
         if self.settings.initialisation == "straight-line":
@@ -219,7 +230,7 @@ class Guidance:
                 spent += solved[solve][0].history
             point_mass, label = solved[solve]
             guess = lift(point_mass.trajectory, guess_problem, dataclasses.replace(options, align_thrust_above_n=threshold))
-            outcome = self._scvx(problem, guess, feasible_by=None if last else options.fallback_after)
+            outcome = self._scvx(problem, guess, feasible_by=None if last and not last_gives_up else options.fallback_after)
             if outcome.feasible or last:
                 break
             spent += outcome.history
@@ -230,22 +241,24 @@ class Guidance:
             )
         return _Run(outcome, label, tuple(spent), attempt + 1)
 
-    def _homotopy(self, state: np.ndarray, attitude_fixed: bool) -> _Run:
-        """The spherical model's cold solve (``homotopy_start``), carried through the blends to weight 1.
+    def _homotopy(
+        self, state: np.ndarray, attitude_fixed: bool, start: Dynamics, weights: tuple[float, ...], description: str
+    ) -> _Run:
+        """The cold solve of the ``start`` model, carried through the blends at ``weights`` to weight 1.
 
         Each step starts from the last feasible solution; a step that is not
         feasible ends the chain, and the final solve (weight 1) starts from
         what was reached (the last iterate of a weight-0 solve that is not
-        feasible). The chain's iterations count as initialisation.
+        feasible). The chain's iterations count as initialisation; the label
+        is the cold solve's, then ``description`` and how far each step got.
         """
-        start, reached = self.homotopy_start, []
+        reached = []
         cold = self._cold(
             self.problem(state, attitude_fixed, BlendedDynamics(start, self.dynamics, 0.0)),
             guess_problem=self.problem(state, attitude_fixed, start),
         )
         outcome, spent, guess = cold.outcome, list(cold.spent), cold.outcome.trajectory
-        weights = [w for w in self.settings.homotopy_weights if w < 1.0]
-        for weight in [0.0] + weights:
+        for weight in [0.0] + [w for w in weights if w < 1.0]:
             if weight:
                 model = BlendedDynamics(start, self.dynamics, weight)
                 outcome = self._scvx(self.problem(state, attitude_fixed, model), guess)
@@ -256,8 +269,19 @@ class Guidance:
             guess = outcome.trajectory
             reached.append(f"w = {weight:g} in {outcome.iterations} iterations")
         final = self._scvx(self.problem(state, attitude_fixed), guess)
-        label = f"{cold.initialisation}, homotopy from the spherical model ({'; '.join(reached)})"
+        label = f"{cold.initialisation}, {description} ({'; '.join(reached)})"
         return _Run(final, label, tuple(spent), cold.attempts)
+
+    def _continued(self, state: np.ndarray, attitude_fixed: bool, failed: _Run) -> _Run:
+        """After a first call ``failed``: the continuation from ``continuation_start``
+        (:meth:`_homotopy`); the failed call's iterations count as initialisation."""
+        multipliers = " and ".join(self.settings.continuation.multipliers)
+        chain = self._homotopy(
+            state, attitude_fixed, self.continuation_start, self.settings.continuation.weights, f"continuation from nominal {multipliers}"
+        )
+        label = f"{failed.initialisation} not feasible; then {chain.initialisation}"
+        spent = failed.spent + failed.outcome.history + chain.spent
+        return _Run(chain.outcome, label, spent, failed.attempts + chain.attempts)
 
     def update(self, time_s: float, state: np.ndarray) -> GuidanceResult:
         """Closed-loop call: never raises; falls back to the last valid reference.

@@ -78,15 +78,18 @@ def guidance_for(
     backend : callable, optional
         Subproblem solver override (see :class:`~.guidance.Guidance`).
     """
-    models = dispersion.physical_models(vehicle)
-    if settings.aerodynamic_table_interpolation == "bicubic-spline":
-        models = dataclasses.replace(models, aero_table=SplineAeroTable(models.aero_table))
+    models = _guidance_models(vehicle, settings, dispersion)
     if dispersion.thrust != 1.0:
         limits = settings.constraints
         settings = dataclasses.replace(
             settings, constraints=dataclasses.replace(limits, thrust_max_n=limits.thrust_max_n * dispersion.thrust)
         )
     homotopy = settings.aerodynamics != "spherical" and bool(settings.homotopy_weights)
+    continuation = settings.continuation
+    undone = {name: 1.0 for name in continuation.multipliers if getattr(dispersion, name) != 1.0}
+    continuation_start = None
+    if continuation.weights and undone:
+        continuation_start = GuidanceDynamics(_guidance_models(vehicle, settings, dataclasses.replace(dispersion, **undone)), settings.aerodynamics)
     return Guidance(
         GuidanceDynamics(models, settings.aerodynamics),
         models.atmosphere,
@@ -96,7 +99,16 @@ def guidance_for(
         scenario.target.velocity_m_s,
         backend=backend,
         homotopy_start=GuidanceDynamics(models, "spherical") if homotopy else None,
+        continuation_start=continuation_start,
     )
+
+
+def _guidance_models(vehicle: Vehicle, settings: GuidanceSettings, dispersion: ModelDispersion) -> PhysicalModels:
+    """The vehicle's models with the dispersion's multipliers, read as ``settings`` say."""
+    models = dispersion.physical_models(vehicle)
+    if settings.aerodynamic_table_interpolation == "bicubic-spline":
+        models = dataclasses.replace(models, aero_table=SplineAeroTable(models.aero_table))
+    return models
 
 
 def initial_state(scenario: Scenario) -> np.ndarray:
