@@ -198,13 +198,14 @@ def _campaign(title, solved, settings, elapsed_s, workers) -> None:
             fallbacks.append((start, result))
     walls = [result.wall_time_s for _, result in solved]
     seeds = [start.seed for start, _ in solved]
+    where = "in this process" if workers == 1 else f"on {workers} worker processes"
     print(
         f"{title}, K = {settings.nodes}, {cases} seeded cases ({min(seeds)}-{max(seeds)}): feasible within "
         f"{FEASIBLE_WITHIN} iterations {100.0 * feasible / cases:.1f} % ({100.0 * first_guess / cases:.1f} % from "
         f"the first guess, the rest after first guesses given up at iteration {settings.point_mass.fallback_after}), "
         f"converged within i_max = {settings.max_iterations} {100.0 * converged / cases:.1f} % ({on_boundary} of "
         f"them on a step the trust region cut short); wall per case median {np.median(walls):.2f} s, max "
-        f"{np.max(walls):.2f} s ({elapsed_s:.0f} s on {workers} worker processes)",
+        f"{np.max(walls):.2f} s ({elapsed_s:.0f} s {where})",
         flush=True,
     )
     for start, result in fallbacks:
