@@ -180,6 +180,8 @@ def test_nominal_solution_meets_the_acceptance(nominal):
     defects = np.abs(nominal.assessment.defects)
     assert defects[:, 1:4].max() < 1.0 and defects[:, 4:7].max() < 0.1
     assert nominal.final_mass_kg > VEHICLE.mass.dry_mass_kg
+    np.testing.assert_allclose(nominal.states[-1, 1:4], SCENARIO.target.position_m, atol=1e-3)
+    np.testing.assert_allclose(nominal.states[-1, 4:7], SCENARIO.target.velocity_m_s, atol=1e-4)
 
 
 def test_feasible_within_counts_the_first_feasible_iteration_of_a_feasible_result(nominal):
@@ -188,8 +190,6 @@ def test_feasible_within_counts_the_first_feasible_iteration_of_a_feasible_resul
     assert not nominal.feasible_within(first - 1)
     assert not dataclasses.replace(nominal, feasible=False).feasible_within(first)
     assert not dataclasses.replace(nominal, first_feasible_iteration=None).feasible_within(1000)
-    np.testing.assert_allclose(nominal.states[-1, 1:4], SCENARIO.target.position_m, atol=1e-3)
-    np.testing.assert_allclose(nominal.states[-1, 4:7], SCENARIO.target.velocity_m_s, atol=1e-4)
 
 
 @pytest.mark.xdist_group("refined-nominal")  # one worker solves the refined nominal for both tests
