@@ -20,6 +20,11 @@ both rates (and how many cases needed a fallback lift), every case a fallback
 lift rescued, and every failure with its seed, reason and model dispersion. Solver times include
 the first call's initialisation (point-mass solve, lifts given up on, homotopy).
 
+The cold and warm solves at K = 50 and K = 100 are run ``GUIDANCE_BENCH_REPEATS`` times
+(default 3; the solves are deterministic, so every repeat lands on the same iterates): their
+lines are the first run's, and a timing line gives the best and the median wall and solver
+times over the repeats, since one run on this shared machine can be slowed by a third.
+
 Run with ``python -m benchmarks guidance`` (or ``make bench``). Pass
 ``GUIDANCE_BENCH_CASES=N`` in the environment to run the first N cases of each campaign only,
 ``GUIDANCE_BENCH_WORKERS=W`` to solve the cases on W processes (default: one per core).
@@ -97,31 +102,72 @@ def _split_line(history) -> str:
     )
 
 
-def _nodes(nodes: int, settings, vehicle, scenario):
-    """Cold and warm solves at K = ``nodes``: print their lines; return the cold result."""
+@dataclasses.dataclass(frozen=True)
+class Timing:
+    """Wall and solver times of the repeats of one deterministic solve [s]."""
+
+    walls: tuple[float, ...]
+    solvers: tuple[float, ...]
+
+    def line(self, label: str) -> str:
+        """Best and median wall and solver times, and the ratio of the best run."""
+        best = int(np.argmin(self.walls))
+        return (
+            f"{label} over {len(self.walls)} runs: wall best {min(self.walls):.2f} s, median "
+            f"{np.median(self.walls):.2f} s; solver best {min(self.solvers):.2f} s, median {np.median(self.solvers):.2f} s; "
+            f"wall/solver of the best run {self.walls[best] / max(self.solvers[best], 1e-12):.2f}"
+        )
+
+
+def _repeated(solve, repeats: int):
+    """Run ``solve()`` ``repeats`` times: the first result and the :class:`Timing` of all runs.
+
+    Raises
+    ------
+    RuntimeError
+        When a repeat lands elsewhere than the first run (the solve is meant to be deterministic).
+    """
+    results = [solve() for _ in range(repeats)]
+    first = results[0]
+    for again in results[1:]:
+        if again.iterations != first.iterations or again.final_mass_kg != first.final_mass_kg:
+            raise RuntimeError(
+                f"a repeated solve took {again.iterations} iterations to {again.final_mass_kg!r} kg, "
+                f"the first {first.iterations} to {first.final_mass_kg!r} kg"
+            )
+    return first, Timing(tuple(r.wall_time_s for r in results), tuple(r.solver_time_s for r in results))
+
+
+def _nodes(nodes: int, settings, vehicle, scenario, repeats: int):
+    """Cold and warm solves at K = ``nodes``, ``repeats`` times each: print their lines; return the cold result."""
     case = dataclasses.replace(settings, nodes=nodes)
     start = time.perf_counter()
     guidance = guidance_for(vehicle, scenario, case)
     load_s = time.perf_counter() - start
     print(f"K = {nodes}: model load {load_s:.2f} s (generated code cached on disk)", flush=True)
-    cold = guidance.solve(0.0, initial_state(scenario), attitude_fixed=False)
+    cold, timing = _repeated(lambda: guidance.solve(0.0, initial_state(scenario), attitude_fixed=False), repeats)
     print("  " + _solve_line("cold", cold), flush=True)
     initialisation = cold.wall_time_s - sum(it.wall_time_s for it in cold.history)
     print(f"  cold, {_split_line(cold.history)}; initialisation (point-mass solve, lift) {initialisation:.2f} s", flush=True)
+    print("  " + timing.line("cold"), flush=True)
     if cold.feasible:
-        _warm_restarts(guidance, cold)
+        _warm_restarts(guidance, cold, repeats)
     return cold
 
 
-def _warm_restarts(guidance, previous) -> None:
-    """Warm re-solves from states along ``previous`` at :data:`WARM_TIMES_S`: a line each, their
-    split, and how many meet the acceptance (feasible within :data:`WARM_FEASIBLE_WITHIN`
-    iterations, converged within :data:`WARM_CONVERGED_WITHIN`)."""
-    history, met, walls = [], 0, []
+def _warm_restarts(guidance, previous, repeats: int = 1) -> None:
+    """Warm re-solves from states along ``previous`` at :data:`WARM_TIMES_S`, ``repeats`` times each:
+    a line each, their split, how many meet the acceptance (feasible within
+    :data:`WARM_FEASIBLE_WITHIN` iterations, converged within :data:`WARM_CONVERGED_WITHIN`) and,
+    over the repeats, how many take under a second."""
+    history, met, walls, best_walls = [], 0, [], []
     for time_s in WARM_TIMES_S:
-        warm = guidance.solve(time_s, previous.reference(time_s).state, attitude_fixed=True, previous=previous)
+        warm, timing = _repeated(
+            lambda t=time_s: guidance.solve(t, previous.reference(t).state, attitude_fixed=True, previous=previous), repeats
+        )
         history += warm.history
         walls.append(warm.wall_time_s)
+        best_walls.append(min(timing.walls))
         met += warm.feasible_within(WARM_FEASIBLE_WITHIN) and warm.converged and warm.iterations <= WARM_CONVERGED_WITHIN
         print("  " + _solve_line(f"warm t={time_s:4.0f} s", warm), flush=True)
     print(f"  warm re-solves, {_split_line(history)}", flush=True)
@@ -130,6 +176,12 @@ def _warm_restarts(guidance, previous) -> None:
         f"iterations: {met} of {len(WARM_TIMES_S)}; wall median {np.median(walls):.2f} s, max {np.max(walls):.2f} s",
         flush=True,
     )
+    if repeats > 1:
+        print(
+            f"  warm re-solves, best of {repeats} runs each: under 1 s {sum(w < 1.0 for w in best_walls)} of "
+            f"{len(best_walls)}; median {np.median(best_walls):.2f} s, max {np.max(best_walls):.2f} s",
+            flush=True,
+        )
 
 
 def _solver_candidates(vehicle) -> None:
@@ -228,7 +280,8 @@ def _campaign(title, solved, settings, elapsed_s, workers) -> None:
 def main() -> None:
     """Run the guidance benchmark and print every figure."""
     settings, vehicle, scenario = load_guidance(), load_vehicle(), load_scenario()
-    cold = {nodes: _nodes(nodes, settings, vehicle, scenario) for nodes in (50, 100)}
+    repeats = int(os.environ.get("GUIDANCE_BENCH_REPEATS", 3))
+    cold = {nodes: _nodes(nodes, settings, vehicle, scenario, repeats) for nodes in (50, 100)}
     _solver_candidates(vehicle)
     _refinement(cold.get(settings.nodes), settings, vehicle, scenario)
     _campaigns(settings, vehicle, scenario)
