@@ -30,7 +30,7 @@ from rlvdesign.guidance.constraints import ConeConstraint, LinearConstraint, con
 from rlvdesign.guidance.discretisation import discretise, propagate, propagate_intervals, substeps
 from rlvdesign.guidance.problem import Trajectory
 from rlvdesign.guidance.scaling import Scaling
-from rlvdesign.guidance.scvx import Tolerances, _update_radius, defects_of, merit, solve_scvx
+from rlvdesign.guidance.scvx import Tolerances, _update_radius, defects_of, dominant_defect, merit, solve_scvx
 from rlvdesign.guidance.subproblem import build_subproblem, virtual_control_penalty
 
 G0 = 9.80665
@@ -365,6 +365,23 @@ def test_scvx_finds_the_closed_form_fuel_optimal_vertical_landing():
     assert np.all(thrust[t < coast - 1.0] < 1e-3 * problem.thrust_max_n)
     assert np.all(thrust[t > coast + 1.0] > (1 - 1e-3) * problem.thrust_max_n)
     assert out.assessment.max_constraint_violation < SETTINGS.feasibility.constraint
+
+
+def test_each_iteration_records_the_state_whose_defects_dominate_its_candidate():
+    problem = VerticalLanding()
+    out = solve_scvx(problem, problem.guess(30, 30.0), SETTINGS.scvx, SETTINGS.max_iterations, tolerances(problem))
+    trajectory = out.trajectory  # the candidate of the last accepted iteration
+    prop = propagate(problem.dynamics, trajectory.states, trajectory.controls, trajectory.time_of_flight_s)
+    per_state = np.abs(problem.scaling.scale_states(defects_of(trajectory, prop))).sum(axis=0)
+    last = [it for it in out.history if it.accepted][-1]
+    assert last.dominant_defect_state == int(np.argmax(per_state))
+    assert last.dominant_defect_share == pytest.approx(per_state.max() / per_state.sum())
+    assert all(0.0 < it.dominant_defect_share <= 1.0 for it in out.history)
+    # a velocity jump at the last node is then almost all of the defects
+    jumped = trajectory.states.copy()
+    jumped[-1, 4] += 1.0
+    state, share = dominant_defect(problem, Trajectory(jumped, trajectory.controls, trajectory.time_of_flight_s), prop)
+    assert state == 4 and share > 0.999
 
 
 def test_a_feasibility_deadline_gives_up_a_run_not_feasible_by_then():

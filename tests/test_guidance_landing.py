@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from rlvdesign.designs import load_dispersions, load_guidance, load_scenario, load_vehicle
+from rlvdesign.dynamics.layout import STATE_NAMES
 from rlvdesign.frames import dcm_body_from_inertial, euler_from_quaternion
 from rlvdesign.guidance import clarabel_assembly, cvxpy_statement
 from rlvdesign.guidance.cli import guide_main
@@ -21,7 +22,7 @@ from rlvdesign.guidance.models import ModelDispersion, guidance_for, initial_sta
 from rlvdesign.guidance.point_mass import body_rates, lift, shortest_arc
 from rlvdesign.guidance.problem import Trajectory
 from rlvdesign.guidance.robustness import dispersed_start, solve_cases
-from rlvdesign.guidance.subproblem import SubproblemSolution, build_subproblem
+from rlvdesign.guidance.subproblem import ACCEPTED_STATUSES, SubproblemSolution, build_subproblem
 
 SETTINGS = load_guidance()
 SCENARIO = load_scenario()
@@ -478,6 +479,11 @@ def test_guide_command_writes_the_json_summary(tmp_path, capsys):
         assert key in info
     assert code == (0 if info["feasible"] else 1)
     assert info["iterations"] == len(info["history"])
+    for entry in info["history"]:  # a state name and its share, for every solved subproblem
+        if entry["status"] in ACCEPTED_STATUSES:
+            assert entry["dominant_defect_state"] in STATE_NAMES and 0.0 < entry["dominant_defect_share"] <= 1.0
+        else:
+            assert entry["dominant_defect_state"] is None
     assert isinstance(info["stopped_on_trust_region_boundary"], bool)
     assert not (info["stopped_on_trust_region_boundary"] and not info["converged"])
     assert "feasible=" in capsys.readouterr().out

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..dynamics.layout import STATE_NAMES
 from .discretisation import propagate_intervals
 from .landing import POSITION, VELOCITY
 from .problem import Dynamics
@@ -97,6 +98,8 @@ def summary(
                 "ratio": it.ratio,
                 "time_of_flight_s": it.time_of_flight_s,
                 "feasible": it.feasible,
+                "dominant_defect_state": None if it.dominant_defect_state is None else STATE_NAMES[it.dominant_defect_state],
+                "dominant_defect_share": it.dominant_defect_share,
                 "solver_time_s": it.solver_time_s,
                 "discretisation_time_s": it.discretisation_time_s,
                 "wall_time_s": it.wall_time_s,

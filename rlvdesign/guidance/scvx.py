@@ -125,6 +125,14 @@ class Iteration:
         Scaled terminal cost of the reference after the iteration.
     feasible : bool
         Verdict for the reference after the iteration.
+    dominant_defect_state : int or None
+        Index (in the state vector) of the state whose scaled per-interval
+        defects make the largest part of the candidate's summed defects: the
+        dynamics the linearisation missed most over the step (None when the
+        subproblem was not solved).
+    dominant_defect_share : float
+        That state's part of the candidate's summed scaled defects, in [0, 1]
+        (NaN when not solved).
     solver_time_s : float
         Time inside the conic solver [s].
     discretisation_time_s : float
@@ -151,6 +159,8 @@ class Iteration:
     time_of_flight_s: float
     terminal_cost: float
     feasible: bool
+    dominant_defect_state: int | None
+    dominant_defect_share: float
     solver_time_s: float
     discretisation_time_s: float
     assembly_time_s: float
@@ -330,6 +340,22 @@ def merit(
     )
 
 
+def dominant_defect(problem: TrajectoryProblem, trajectory: Trajectory, propagation: Propagation) -> tuple[int, float]:
+    """The state whose scaled defects weigh most in the 1-norm of all of them, and its share.
+
+    Returns
+    -------
+    state : int
+        Index in the state vector.
+    share : float
+        Its part of the summed absolute scaled defects, in [0, 1] (0 when there are none).
+    """
+    per_state = np.abs(problem.scaling.scale_states(defects_of(trajectory, propagation))).sum(axis=0)
+    state = int(np.argmax(per_state))
+    total = float(per_state.sum())
+    return state, float(per_state[state]) / total if total > 0.0 else 0.0
+
+
 def _step_size(sub: Subproblem, sol: SubproblemSolution) -> float:
     """The paper's S_Delta: 2-norm over nodes of ||dx_k||^2 + ||du_k||^2 (scaled)."""
     per_node = np.sum((sol.states - sub.reference_states) ** 2, axis=1) + np.sum(
@@ -420,6 +446,7 @@ def solve_scvx(
         sol = solve_sub(sub)
         assembly_time = time.perf_counter() - t_assembly - sol.solve_time_s
         accepted, ratio, step, assessment_time = False, float("nan"), float("nan"), 0.0
+        dominant_state, dominant_share = None, float("nan")
         used_radius = radius if radius is not None else float("nan")
         if sol.usable:
             step = _step_size(sub, sol)
@@ -431,6 +458,7 @@ def solve_scvx(
             t_assessment = time.perf_counter()
             disc_time += t_assessment - t_disc
             cand_merit = merit(problem, candidate, cand_prop, algorithm, band)
+            dominant_state, dominant_share = dominant_defect(problem, candidate, cand_prop)
             predicted = ref_merit - model_cost(sub, sol, band)
             actual = ref_merit - cand_merit
             ratio = actual / predicted if predicted > _NEGLIGIBLE_DECREASE else 1.0
@@ -482,6 +510,8 @@ def solve_scvx(
                 time_of_flight_s=reference.time_of_flight_s,
                 terminal_cost=float(problem.terminal_cost @ scaling.scale_states(reference.states[-1])),
                 feasible=assessment.feasible,
+                dominant_defect_state=dominant_state,
+                dominant_defect_share=dominant_share,
                 solver_time_s=sol.solve_time_s,
                 discretisation_time_s=disc_time,
                 assembly_time_s=assembly_time,
