@@ -5,7 +5,8 @@ load, the cold solve (wall, summed solver time, iterations, first feasible
 iteration, verdicts), the ratio of total wall time to summed solver time,
 the split of the SCvx iterations (discretisation, assembly, solver,
 assessment, other: per iteration and as a share of the solver time; the
-first call's initialisation, the point-mass solve and its lift, apart), and
+first call's initialisation, the point-mass solve and its lift, apart), the
+rejected steps by the state whose defects dominated them, and
 warm re-solves from states along the nominal solution at t = 10, 20, ..., 80 s. Then, for the
 nominal first call and the first call of the guidance that flies (``guidance/table-fins.toml``
 on the reachable divert: table aerodynamics and fins, homotopy, descent corridor), the same
@@ -39,6 +40,7 @@ import time
 import numpy as np
 
 from rlvdesign.designs import load_dispersions, load_guidance, load_scenario, load_vehicle
+from rlvdesign.dynamics.layout import STATE_NAMES
 from rlvdesign.guidance.models import guidance_for, initial_state
 from rlvdesign.guidance.robustness import solve_cases
 
@@ -138,6 +140,19 @@ def _repeated(solve, repeats: int):
     return first, Timing(tuple(r.wall_time_s for r in results), tuple(r.solver_time_s for r in results))
 
 
+def _rejections_line(history) -> str:
+    """The rejected steps of ``history`` by the state whose defects dominated them (median share)."""
+    by_state: dict[str, list[float]] = {}
+    for it in history:
+        if not it.accepted and it.dominant_defect_state is not None:
+            by_state.setdefault(STATE_NAMES[it.dominant_defect_state], []).append(it.dominant_defect_share)
+    shares = ", ".join(
+        f"{name} {len(values)} (median share {100.0 * np.median(values):.0f} %)"
+        for name, values in sorted(by_state.items(), key=lambda item: -len(item[1]))
+    )
+    return f"rejected steps {sum(map(len, by_state.values()))}, by the state whose scaled defects dominated: {shares or 'none'}"
+
+
 def _nodes(nodes: int, settings, vehicle, scenario, repeats: int):
     """Cold and warm solves at K = ``nodes``, ``repeats`` times each: print their lines; return the cold result."""
     case = dataclasses.replace(settings, nodes=nodes)
@@ -150,6 +165,7 @@ def _nodes(nodes: int, settings, vehicle, scenario, repeats: int):
     initialisation = cold.wall_time_s - sum(it.wall_time_s for it in cold.history)
     print(f"  cold, {_split_line(cold.history)}; initialisation (point-mass solve, lift) {initialisation:.2f} s", flush=True)
     print("  " + timing.line("cold"), flush=True)
+    print(f"  cold, {_rejections_line(cold.history)}", flush=True)
     if cold.feasible:
         _warm_restarts(guidance, cold, repeats)
     return cold
@@ -171,6 +187,7 @@ def _warm_restarts(guidance, previous, repeats: int = 1) -> None:
         met += warm.feasible_within(WARM_FEASIBLE_WITHIN) and warm.converged and warm.iterations <= WARM_CONVERGED_WITHIN
         print("  " + _solve_line(f"warm t={time_s:4.0f} s", warm), flush=True)
     print(f"  warm re-solves, {_split_line(history)}", flush=True)
+    print(f"  warm re-solves, {_rejections_line(history)}", flush=True)
     print(
         f"  warm re-solves feasible within {WARM_FEASIBLE_WITHIN} and converged within {WARM_CONVERGED_WITHIN} "
         f"iterations: {met} of {len(WARM_TIMES_S)}; wall median {np.median(walls):.2f} s, max {np.max(walls):.2f} s",
