@@ -27,7 +27,7 @@ from scipy.optimize import brentq
 from rlvdesign.designs import load_guidance
 from rlvdesign.guidance import clarabel_assembly, cvxpy_statement
 from rlvdesign.guidance.constraints import ConeConstraint, LinearConstraint, constant_rows
-from rlvdesign.guidance.discretisation import discretise, propagate, propagate_intervals, substeps
+from rlvdesign.guidance.discretisation import discretise, propagate, propagate_intervals, propagate_within, substeps
 from rlvdesign.guidance.problem import Trajectory
 from rlvdesign.guidance.scaling import Scaling
 from rlvdesign.guidance.scvx import Tolerances, _update_radius, defects_of, dominant_defect, merit, solve_scvx
@@ -268,6 +268,20 @@ def test_first_order_hold_sensitivities_match_finite_differences():
     step = 1e-5
     fd = (prop(x, u, sigma + step) - prop(x, u, sigma - step)) / (2 * step)
     np.testing.assert_allclose(fd, disc.S, rtol=1e-5, atol=1e-9)
+
+
+def test_propagation_within_an_interval_ends_where_the_interval_propagation_does():
+    problem = VerticalLanding()
+    guess = problem.guess(30, 30.0)
+    x, u, sigma = guess.states, guess.controls, guess.time_of_flight_s
+    interval_s = sigma / (x.shape[0] - 1)
+    ends = propagate_intervals(problem.dynamics, x, u, sigma)
+    for k in (0, 17):
+        whole = propagate_within(problem.dynamics, x[k], u[k], u[k + 1], interval_s, 1.0)
+        np.testing.assert_allclose(whole, ends[k], rtol=1e-12, atol=1e-9)
+        np.testing.assert_array_equal(propagate_within(problem.dynamics, x[k], u[k], u[k + 1], interval_s, 0.0), x[k])
+    with pytest.raises(ValueError, match="outside"):
+        propagate_within(problem.dynamics, x[0], u[0], u[1], interval_s, 1.5)
 
 
 def test_euler_option_is_the_papers_equation_37():

@@ -220,6 +220,51 @@ def propagate(
     )
 
 
+def propagate_within(
+    dynamics: Dynamics,
+    x: np.ndarray,
+    u_start: np.ndarray,
+    u_end: np.ndarray,
+    interval_s: float,
+    fraction: float,
+    hold: str = "foh",
+    max_substep_s: float = 0.1,
+) -> np.ndarray:
+    """State part of the way through one interval, integrated from its first node.
+
+    Parameters
+    ----------
+    dynamics : Dynamics
+    x : ndarray, shape (n,)
+        State at the interval's first node [SI].
+    u_start, u_end : ndarray, shape (m,)
+        Controls at its two nodes [SI].
+    interval_s : float
+        Its length [s].
+    fraction : float
+        How far through it to integrate, in [0, 1].
+    hold : {"foh", "zoh"}
+        Control interpolation inside the interval.
+    max_substep_s : float
+        Largest RK4 step [s].
+
+    Returns
+    -------
+    ndarray, shape (n,)
+    """
+    if not 0.0 <= fraction <= 1.0:
+        raise ValueError(f"fraction {fraction!r} of the interval is outside [0, 1]")
+    steps = max(1, math.ceil(fraction * interval_s / max_substep_s - 1e-9))
+    rates = _rates_of(dynamics)
+    u = np.vstack([u_start, u_end])
+
+    def rate(state: np.ndarray, step: int, stage: int) -> np.ndarray:
+        control = _blend(u, hold, fraction * _fraction(step, stage, steps))
+        return fraction * interval_s * rates(state, control)
+
+    return _rk4(rate, np.array(x, dtype=float)[None, :], steps, 1.0 / steps)[0]
+
+
 def propagate_intervals(
     dynamics: Dynamics,
     x: np.ndarray,

@@ -23,7 +23,8 @@ import numpy as np
 from ..designs import GuidanceSettings, ScvxAlgorithm
 from .homotopy import BlendedDynamics
 from .initial_guess import straight_line, time_shifted
-from .landing import MASS, Atmosphere, BoundaryConditions, LandingProblem
+from .discretisation import hold_of, propagate_within
+from .landing import MASS, QUATERNION, Atmosphere, BoundaryConditions, LandingProblem
 from .point_mass import N_POINT_MASS, PointMassProblem, lift
 from .problem import Dynamics, Trajectory
 from .result import GuidanceResult
@@ -102,6 +103,47 @@ class Guidance:
         )
         model = self.dynamics if dynamics is None else dynamics
         return LandingProblem(model, self.atmosphere, self.settings, self.dry_mass_kg, boundary)
+
+    def solution_state(self, result: GuidanceResult, time_s: float) -> np.ndarray:
+        """The state a solution passes through at flight time ``time_s``.
+
+        The guidance model integrated from the last node at or before
+        ``time_s`` with the solution's thrust (first-order hold), quaternion
+        normalised: a point of the trajectory the solution stands for, to the
+        per-interval defects. :meth:`GuidanceResult.reference` interpolates the
+        nodes linearly instead, the chord the controllers track; along the
+        nominal it cuts the corners of the rotational motion by up to
+        ~4 deg/s of body rate, seven times the rate defect tolerance.
+
+        Parameters
+        ----------
+        result : GuidanceResult
+            A solution of this guidance.
+        time_s : float
+            Flight time [s], within the solution's node times.
+
+        Returns
+        -------
+        ndarray, shape (14,)
+        """
+        times = result.times_s
+        if not times[0] <= time_s <= times[-1]:
+            raise ValueError(f"t = {time_s:g} s is outside the solution's {times[0]:g}-{times[-1]:g} s")
+        node = min(int(np.searchsorted(times, time_s, side="right")) - 1, times.size - 2)
+        interval_s = float(times[node + 1] - times[node])
+        scvx = self.settings.scvx
+        state = propagate_within(
+            self.dynamics,
+            result.states[node],
+            result.controls[node],
+            result.controls[node + 1],
+            interval_s,
+            min(max((time_s - times[node]) / interval_s, 0.0), 1.0),
+            hold_of(scvx.discretisation),
+            scvx.max_substep_s,
+        )
+        state[QUATERNION] /= np.linalg.norm(state[QUATERNION])
+        return state
 
     def tolerances(self, problem: LandingProblem) -> Tolerances:
         """Stopping and feasibility tolerances in the engine's units."""
