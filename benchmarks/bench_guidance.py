@@ -7,7 +7,8 @@ the split of the SCvx iterations (discretisation, assembly, solver,
 assessment, other: per iteration and as a share of the solver time; the
 first call's initialisation, the point-mass solve and its lift, apart), the
 rejected steps by the state whose defects dominated them, and
-warm re-solves from states along the nominal solution at t = 10, 20, ..., 80 s. Then, for the
+warm re-solves from the states the nominal solution passes through at t = 10, 20, ..., 80 s (and
+the count from the linear chord of its nodes). Then, for the
 nominal first call and the first call of the guidance that flies (``guidance/table-fins.toml``
 on the reachable divert: table aerodynamics and fins, homotopy, descent corridor), the same
 solve line and split with each candidate of Clarabel settings (``[scvx.solver]``): the
@@ -171,26 +172,37 @@ def _nodes(nodes: int, settings, vehicle, scenario, repeats: int):
     return cold
 
 
+def _within_limits(warm) -> bool:
+    """Feasible within :data:`WARM_FEASIBLE_WITHIN` iterations and converged within :data:`WARM_CONVERGED_WITHIN`."""
+    return warm.feasible_within(WARM_FEASIBLE_WITHIN) and warm.converged and warm.iterations <= WARM_CONVERGED_WITHIN
+
+
 def _warm_restarts(guidance, previous, repeats: int = 1) -> None:
-    """Warm re-solves from states along ``previous`` at :data:`WARM_TIMES_S`, ``repeats`` times each:
-    a line each, their split, how many meet the acceptance (feasible within
-    :data:`WARM_FEASIBLE_WITHIN` iterations, converged within :data:`WARM_CONVERGED_WITHIN`) and,
-    over the repeats, how many take under a second."""
+    """Warm re-solves from the states ``previous`` passes through at :data:`WARM_TIMES_S`
+    (:meth:`Guidance.solution_state`), ``repeats`` times each: a line each, their split, how many
+    meet the acceptance (:func:`_within_limits`) and, over the repeats, how many take under a
+    second. Then the same restarts once from the linear chord of the nodes
+    (:meth:`GuidanceResult.reference`), which cuts the corners of the rotational motion."""
     history, met, walls, best_walls = [], 0, [], []
     for time_s in WARM_TIMES_S:
-        warm, timing = _repeated(
-            lambda t=time_s: guidance.solve(t, previous.reference(t).state, attitude_fixed=True, previous=previous), repeats
-        )
+        state = guidance.solution_state(previous, time_s)
+        warm, timing = _repeated(lambda t=time_s, x=state: guidance.solve(t, x, attitude_fixed=True, previous=previous), repeats)
         history += warm.history
         walls.append(warm.wall_time_s)
         best_walls.append(min(timing.walls))
-        met += warm.feasible_within(WARM_FEASIBLE_WITHIN) and warm.converged and warm.iterations <= WARM_CONVERGED_WITHIN
+        met += _within_limits(warm)
         print("  " + _solve_line(f"warm t={time_s:4.0f} s", warm), flush=True)
     print(f"  warm re-solves, {_split_line(history)}", flush=True)
     print(f"  warm re-solves, {_rejections_line(history)}", flush=True)
     print(
         f"  warm re-solves feasible within {WARM_FEASIBLE_WITHIN} and converged within {WARM_CONVERGED_WITHIN} "
         f"iterations: {met} of {len(WARM_TIMES_S)}; wall median {np.median(walls):.2f} s, max {np.max(walls):.2f} s",
+        flush=True,
+    )
+    chords = [guidance.solve(t, previous.reference(t).state, attitude_fixed=True, previous=previous) for t in WARM_TIMES_S]
+    print(
+        f"  from the node chords instead: {sum(map(_within_limits, chords))} of {len(chords)} within the limits "
+        f"(iterations {', '.join(str(warm.iterations) for warm in chords)})",
         flush=True,
     )
     if repeats > 1:
