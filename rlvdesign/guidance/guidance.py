@@ -110,7 +110,7 @@ class Guidance:
         The guidance model integrated from the last node at or before
         ``time_s`` with the solution's thrust (first-order hold), quaternion
         normalised: a point of the trajectory the solution stands for, to the
-        per-interval defects. :meth:`GuidanceResult.reference` interpolates the
+        per-interval defects. :meth:`~.result.GuidanceResult.reference` interpolates the
         nodes linearly instead, the chord the controllers track; along the
         nominal it cuts the corners of the rotational motion by up to
         ~4 deg/s of body rate, seven times the rate defect tolerance.
