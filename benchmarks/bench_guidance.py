@@ -3,7 +3,8 @@
 Prints, at K = 50 and K = 100, for the nominal scenario: the one-time model
 load, the cold solve (wall, summed solver time, iterations, first feasible
 iteration, verdicts), the ratio of total wall time to summed solver time,
-the split of the SCvx iterations (discretisation, assembly, solver,
+the split of the SCvx iterations (discretisation, assembly, solver, solver
+interface (Clarabel's constructor and solve call outside its own timer),
 assessment, other: per iteration and as a share of the solver time; the
 first call's initialisation, the point-mass solve and its lift, apart), the
 rejected steps by the state whose defects dominated them, and
@@ -72,6 +73,7 @@ PARTS = (
     ("discretisation", "discretisation_time_s"),
     ("assembly", "assembly_time_s"),
     ("solver", "solver_time_s"),
+    ("solver interface", "solver_interface_time_s"),
     ("assessment", "assessment_time_s"),
 )
 

@@ -126,6 +126,8 @@ def test_only_the_references_of_subproblems_are_linearised(monkeypatch):
     assert calls.count("propagate") == 1 + solved
     assert calls.count("linearise") == rebuilt < 1 + solved
     for it in history:
-        parts = it.solver_time_s + it.discretisation_time_s + it.assembly_time_s + it.assessment_time_s
-        assert min(it.discretisation_time_s, it.assembly_time_s, it.assessment_time_s) >= 0.0
+        parts = (
+            it.solver_time_s + it.solver_interface_time_s + it.discretisation_time_s + it.assembly_time_s + it.assessment_time_s
+        )
+        assert min(it.solver_interface_time_s, it.discretisation_time_s, it.assembly_time_s, it.assessment_time_s) >= 0.0
         assert parts <= it.wall_time_s

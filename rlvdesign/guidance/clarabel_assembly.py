@@ -7,6 +7,16 @@ no compilation: ~2-3 ms at K = 100), which is what makes SCvx iterations cheap
 next to the solver. :mod:`.cvxpy_statement` states the same problem readably;
 a test checks both reach the same optimum on the same data.
 
+Each subproblem gets a new solver. Clarabel's reported solve time includes
+its setup (equilibration, KKT ordering: ~3 ms at K = 100); its constructor
+spends about as long again outside that timer, in the Python binding taking
+the arrays in (a two-variable problem takes ~11 us), which :func:`solve`
+reports as ``interface_time_s``. Clarabel's data-update path would skip both,
+but it keeps the first problem's equilibration: on the 37 subproblems of the
+nominal first call the updated solves differ from fresh ones by up to 1e-3
+(scaled) and take up to 12 more interior-point iterations; with equilibration
+off they match fresh solves bit for bit but take 2.2 times as long.
+
 Variable vector ``z``, in order: states (K n, node-major), controls (K m),
 sigma, virtual control (K-1) n, its norm epigraph (l1: (K-1) n, l2: 1), the
 epigraph of ``|sigma - sigma_ref|`` (linear time penalty only), and one slack
@@ -15,6 +25,7 @@ per soft constraint row.
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
 
 import clarabel
@@ -252,12 +263,14 @@ def solve(sub: Subproblem) -> SubproblemSolution:
     options.verbose = False
     for key, value in sub.solver_settings.items():
         setattr(options, key, value)
+    start = time.perf_counter()
     result = clarabel.DefaultSolver(P, q, A, b, cones, options).solve()
+    z = np.asarray(result.x)
+    interface_time = max(time.perf_counter() - start - result.solve_time, 0.0)
     status = str(result.status)
     K, n, m = sub.shape
-    z = np.asarray(result.x)
     if status not in ACCEPTED_STATUSES or not np.all(np.isfinite(z)):
-        return SubproblemSolution.unsolved(sub, status, result.solve_time)
+        return SubproblemSolution.unsolved(sub, status, result.solve_time, interface_time)
     return SubproblemSolution(
         status=status,
         states=z[: lay.controls].reshape(K, n),
@@ -267,4 +280,5 @@ def solve(sub: Subproblem) -> SubproblemSolution:
         slacks=z[lay.slack : lay.slack + lay.slacks],
         objective=float(result.obj_val) + constant,
         solve_time_s=float(result.solve_time),
+        interface_time_s=interface_time,
     )

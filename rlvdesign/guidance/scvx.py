@@ -134,13 +134,17 @@ class Iteration:
         That state's part of the candidate's summed scaled defects, in [0, 1]
         (NaN when not solved).
     solver_time_s : float
-        Time inside the conic solver [s].
+        Time inside the conic solver, as the solver reports it (Clarabel's
+        includes its own setup: equilibration, KKT ordering) [s].
+    solver_interface_time_s : float
+        Time inside the calls into the solver that the solver's timer leaves
+        out (Clarabel's Python binding taking the data in) [s].
     discretisation_time_s : float
         Propagation of the candidate and linearisation of the reference [s]
         (iteration 1 includes those of the initial guess).
     assembly_time_s : float
-        Building the subproblem and the backend's work outside the conic
-        solver (assembly, hand-over of the data) [s].
+        Building the subproblem and the backend's own work outside the solver
+        calls (the sparse assembly; cvxpy's compilation) [s].
     assessment_time_s : float
         Merit of the candidate, ratio test and feasibility verdict [s].
     wall_time_s : float
@@ -162,6 +166,7 @@ class Iteration:
     dominant_defect_state: int | None
     dominant_defect_share: float
     solver_time_s: float
+    solver_interface_time_s: float
     discretisation_time_s: float
     assembly_time_s: float
     assessment_time_s: float
@@ -444,7 +449,7 @@ def solve_scvx(
         t_assembly = time.perf_counter()
         sub = build_subproblem(problem, reference, ref_disc, algorithm, radius)
         sol = solve_sub(sub)
-        assembly_time = time.perf_counter() - t_assembly - sol.solve_time_s
+        assembly_time = time.perf_counter() - t_assembly - sol.solve_time_s - sol.interface_time_s
         accepted, ratio, step, assessment_time = False, float("nan"), float("nan"), 0.0
         dominant_state, dominant_share = None, float("nan")
         used_radius = radius if radius is not None else float("nan")
@@ -513,6 +518,7 @@ def solve_scvx(
                 dominant_defect_state=dominant_state,
                 dominant_defect_share=dominant_share,
                 solver_time_s=sol.solve_time_s,
+                solver_interface_time_s=sol.interface_time_s,
                 discretisation_time_s=disc_time,
                 assembly_time_s=assembly_time,
                 assessment_time_s=assessment_time,

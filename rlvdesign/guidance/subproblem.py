@@ -121,7 +121,12 @@ class SubproblemSolution:
     objective : float
         Optimal cost, constants included (NaN when not solved).
     solve_time_s : float
-        Time spent inside the conic solver [s].
+        Time spent inside the conic solver, as the solver reports it [s].
+    interface_time_s : float
+        Time inside the backend's calls into the solver that its own timer
+        leaves out [s]: for Clarabel, its constructor and ``solve`` call less the
+        reported solve time (the Python binding copying the data in and out);
+        0 for the cvxpy backend, whose compilation the caller's clock holds.
     """
 
     status: str
@@ -132,9 +137,10 @@ class SubproblemSolution:
     slacks: np.ndarray
     objective: float
     solve_time_s: float
+    interface_time_s: float = 0.0
 
     @classmethod
-    def unsolved(cls, sub: Subproblem, status: str, solve_time_s: float) -> SubproblemSolution:
+    def unsolved(cls, sub: Subproblem, status: str, solve_time_s: float, interface_time_s: float = 0.0) -> SubproblemSolution:
         """A failed solve: the reference unchanged, no virtual control, NaN objective."""
         K, n, _ = sub.shape
         return cls(
@@ -146,6 +152,7 @@ class SubproblemSolution:
             slacks=np.zeros(sum(c.nodes.size for c in sub.soft_constraints)),
             objective=float("nan"),
             solve_time_s=float(solve_time_s),
+            interface_time_s=float(interface_time_s),
         )
 
     @property
