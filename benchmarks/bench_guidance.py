@@ -3,9 +3,10 @@
 Prints, at K = 50 and K = 100, for the nominal scenario: the one-time model
 load, the cold solve (wall, summed solver time, iterations, first feasible
 iteration, verdicts), the ratio of total wall time to summed solver time,
-the split of the SCvx iterations (discretisation, assembly, solver, solver
-interface (Clarabel's constructor and solve call outside its own timer),
-assessment, other: per iteration and as a share of the solver time; the
+the split of the SCvx iterations (the discretisation's two passes, propagation and
+linearisation, and their sum; assembly, solver, solver interface (Clarabel's constructor
+and solve call outside its own timer), assessment, other: per iteration and as a share of
+the solver time; the
 first call's initialisation, the point-mass solve and its lift, apart), the
 rejected steps by the state whose defects dominated them, and
 warm re-solves from the states the nominal solution passes through at t = 10, 20, ..., 80 s (and
@@ -70,7 +71,8 @@ SOLVER_CANDIDATES = (
 
 #: Parts of an SCvx iteration: (label, Iteration attribute).
 PARTS = (
-    ("discretisation", "discretisation_time_s"),
+    ("propagation", "propagation_time_s"),
+    ("linearisation", "linearisation_time_s"),
     ("assembly", "assembly_time_s"),
     ("solver", "solver_time_s"),
     ("solver interface", "solver_interface_time_s"),
@@ -102,8 +104,10 @@ def _split_line(history) -> str:
     parts = _split(history)
     iterations = max(len(history), 1)
     solver = max(parts["solver"], 1e-12)
+    discretisation = parts["propagation"] + parts["linearisation"]
     return "per iteration: " + ", ".join(
-        f"{label} {1e3 * value / iterations:.1f} ms ({100.0 * value / solver:.1f} %)" for label, value in parts.items()
+        f"{label} {1e3 * value / iterations:.1f} ms ({100.0 * value / solver:.1f} %)"
+        for label, value in {"discretisation": discretisation, **parts}.items()
     )
 
 

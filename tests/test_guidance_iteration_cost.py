@@ -126,8 +126,10 @@ def test_only_the_references_of_subproblems_are_linearised(monkeypatch):
     assert calls.count("propagate") == 1 + solved
     assert calls.count("linearise") == rebuilt < 1 + solved
     for it in history:
-        parts = (
-            it.solver_time_s + it.solver_interface_time_s + it.discretisation_time_s + it.assembly_time_s + it.assessment_time_s
-        )
-        assert min(it.solver_interface_time_s, it.discretisation_time_s, it.assembly_time_s, it.assessment_time_s) >= 0.0
+        spent = (it.solver_interface_time_s, it.propagation_time_s, it.linearisation_time_s, it.assembly_time_s, it.assessment_time_s)
+        assert min(spent) >= 0.0
+        assert it.discretisation_time_s == it.propagation_time_s + it.linearisation_time_s
+        # A rejected step keeps the reference's linearisation: the next iteration builds on it without one.
+        assert (it.linearisation_time_s > 0.0) == (it.index == 1 or history[it.index - 2].accepted)
+        parts = it.solver_time_s + sum(spent)
         assert parts <= it.wall_time_s

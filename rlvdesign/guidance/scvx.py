@@ -139,9 +139,14 @@ class Iteration:
     solver_interface_time_s : float
         Time inside the calls into the solver that the solver's timer leaves
         out (Clarabel's Python binding taking the data in) [s].
-    discretisation_time_s : float
-        Propagation of the candidate and linearisation of the reference [s]
-        (iteration 1 includes those of the initial guess).
+    propagation_time_s : float
+        Nonlinear propagation of the candidate over every interval (the first
+        pass of :mod:`.discretisation`; iteration 1 includes the initial
+        guess's) [s].
+    linearisation_time_s : float
+        Linearisation of the reference the subproblem is built about (the
+        second pass: Jacobians at the RK4 stage points, sensitivities), 0
+        after a rejected step (the reference's is kept) [s].
     assembly_time_s : float
         Building the subproblem and the backend's own work outside the solver
         calls (the sparse assembly; cvxpy's compilation) [s].
@@ -167,10 +172,16 @@ class Iteration:
     dominant_defect_share: float
     solver_time_s: float
     solver_interface_time_s: float
-    discretisation_time_s: float
+    propagation_time_s: float
+    linearisation_time_s: float
     assembly_time_s: float
     assessment_time_s: float
     wall_time_s: float
+
+    @property
+    def discretisation_time_s(self) -> float:
+        """Propagation and linearisation together [s]."""
+        return self.propagation_time_s + self.linearisation_time_s
 
 
 @dataclass(frozen=True)
@@ -423,7 +434,7 @@ def solve_scvx(
     reference = guess
     ref_prop = propagate_about(reference)
     ref_disc = None  # linearised when the next subproblem is built about it
-    first_disc_time = time.perf_counter() - start
+    first_propagation_time = time.perf_counter() - start
     # Once an iterate is feasible, "beyond-tolerance" judges steps by the defects
     # beyond the feasibility tolerances only (the verdict's own constraint).
     tolerance_band = problem.defect_tolerance / scaling.state
@@ -442,10 +453,11 @@ def solve_scvx(
 
     for index in range(1, max_iterations + 1):
         t0 = time.perf_counter()
-        disc_time = first_disc_time if index == 1 else 0.0
+        propagation_time = first_propagation_time if index == 1 else 0.0
+        linearisation_time = 0.0
         if ref_disc is None:
             ref_disc = linearise(problem.dynamics, reference.states, reference.controls, ref_prop, algorithm.discretisation)
-            disc_time += time.perf_counter() - t0
+            linearisation_time = time.perf_counter() - t0
         t_assembly = time.perf_counter()
         sub = build_subproblem(problem, reference, ref_disc, algorithm, radius)
         sol = solve_sub(sub)
@@ -461,7 +473,7 @@ def solve_scvx(
             t_disc = time.perf_counter()
             cand_prop = propagate_about(candidate)
             t_assessment = time.perf_counter()
-            disc_time += t_assessment - t_disc
+            propagation_time += t_assessment - t_disc
             cand_merit = merit(problem, candidate, cand_prop, algorithm, band)
             dominant_state, dominant_share = dominant_defect(problem, candidate, cand_prop)
             predicted = ref_merit - model_cost(sub, sol, band)
@@ -519,10 +531,11 @@ def solve_scvx(
                 dominant_defect_share=dominant_share,
                 solver_time_s=sol.solve_time_s,
                 solver_interface_time_s=sol.interface_time_s,
-                discretisation_time_s=disc_time,
+                propagation_time_s=propagation_time,
+                linearisation_time_s=linearisation_time,
                 assembly_time_s=assembly_time,
                 assessment_time_s=assessment_time,
-                wall_time_s=time.perf_counter() - t0 + (first_disc_time if index == 1 else 0.0),
+                wall_time_s=time.perf_counter() - t0 + (first_propagation_time if index == 1 else 0.0),
             )
         )
         if converged and assessment.feasible:
