@@ -10,7 +10,9 @@ the solver time; the
 first call's initialisation, the point-mass solve and its lift, apart), the
 rejected steps by the state whose defects dominated them, and
 warm re-solves from the states the nominal solution passes through at t = 10, 20, ..., 80 s (and
-the count from the linear chord of its nodes). Then, for the
+the count from the linear chord of its nodes). Then, at the design file's K, the same restarts
+from those states perturbed by centimetres, millimetres per second, 1e-6 in the quaternion or
+1e-6 rad/s (:data:`START_PERTURBATIONS`): how many still meet the limits. Then, for the
 nominal first call and the first call of the guidance that flies (``guidance/table-fins.toml``
 on the reachable divert: table aerodynamics and fins, homotopy, descent corridor), the same
 solve line and split with each candidate of Clarabel settings (``[scvx.solver]``): the
@@ -46,12 +48,24 @@ from rlvdesign.designs import load_dispersions, load_guidance, load_scenario, lo
 from rlvdesign.dynamics.layout import STATE_NAMES
 from rlvdesign.guidance.models import guidance_for, initial_state
 from rlvdesign.guidance.robustness import solve_cases
+from rlvdesign.sim.state import POSITION, QUATERNION, RATE, VELOCITY
 
 #: Flight times of the warm re-solves [s].
 WARM_TIMES_S = tuple(float(t) for t in range(10, 90, 10))
 #: Iteration limits of the acceptance (issue "SCvx guidance").
 FEASIBLE_WITHIN = 15
 WARM_FEASIBLE_WITHIN, WARM_CONVERGED_WITHIN = 4, 8
+#: Perturbations of the warm-restart start states, far below anything a navigation filter
+#: resolves: (what, state components, standard deviation of the Gaussian noise added to each
+#: [SI], unit). The perturbed quaternion is renormalised.
+START_PERTURBATIONS = (
+    ("position", POSITION, 0.01, "m"),
+    ("velocity", VELOCITY, 1e-3, "m/s"),
+    ("quaternion", QUATERNION, 1e-6, ""),
+    ("body rate", RATE, 1e-6, "rad/s"),
+)
+#: Seeds of the perturbations, per kind.
+PERTURBATION_SEEDS = (0, 1)
 #: First calls compared across solver settings: the nominal spherical solve and the
 #: guidance that flies, on its scenario (scenario file, guidance file).
 FIRST_CALLS = (
@@ -219,6 +233,28 @@ def _warm_restarts(guidance, previous, repeats: int = 1) -> None:
         )
 
 
+def _perturbed_restarts(guidance, previous) -> None:
+    """The warm re-solves of :func:`_warm_restarts` from the solution's states plus the noise of
+    :data:`START_PERTURBATIONS` (one kind at a time, each seed of :data:`PERTURBATION_SEEDS`):
+    how many still meet the acceptance, and their iteration counts. Shows how far the counts
+    from the exact states carry to the states a flight starts its restarts from."""
+    met = total = 0
+    for kind, components, deviation, unit in START_PERTURBATIONS:
+        for seed in PERTURBATION_SEEDS:
+            rng = np.random.default_rng(seed)
+            counts = []
+            for time_s in WARM_TIMES_S:
+                state = np.array(guidance.solution_state(previous, time_s), dtype=float)
+                state[components] += deviation * rng.standard_normal(state[components].shape)
+                state[QUATERNION] /= np.linalg.norm(state[QUATERNION])
+                warm = guidance.solve(time_s, state, attitude_fixed=True, previous=previous)
+                met += _within_limits(warm)
+                counts.append(warm.iterations if warm.converged else f"{warm.iterations} (not converged)")
+            total += len(WARM_TIMES_S)
+            print(f"  {kind} +- {deviation:g} {unit}, seed {seed}: iterations {', '.join(map(str, counts))}", flush=True)
+    print(f"  perturbed starts within the limits: {met} of {total}", flush=True)
+
+
 def _solver_candidates(vehicle) -> None:
     """First calls of :data:`FIRST_CALLS` with every :data:`SOLVER_CANDIDATES` entry: solve line and split."""
     for scenario_file, guidance_file in FIRST_CALLS:
@@ -317,6 +353,9 @@ def main() -> None:
     settings, vehicle, scenario = load_guidance(), load_vehicle(), load_scenario()
     repeats = int(os.environ.get("GUIDANCE_BENCH_REPEATS", 3))
     cold = {nodes: _nodes(nodes, settings, vehicle, scenario, repeats) for nodes in (50, 100)}
+    if settings.nodes in cold and cold[settings.nodes].feasible:
+        print(f"K = {settings.nodes}, warm re-solves from perturbed states along the nominal:", flush=True)
+        _perturbed_restarts(guidance_for(vehicle, scenario, settings), cold[settings.nodes])
     _solver_candidates(vehicle)
     _refinement(cold.get(settings.nodes), settings, vehicle, scenario)
     _campaigns(settings, vehicle, scenario)
