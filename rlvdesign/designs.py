@@ -320,6 +320,13 @@ class ScvxAlgorithm:
         default=None,
         doc="rho_0 of the calls that start from a previous solution (default: reject_ratio)",
     )
+    warm_shrink_factor: float | None = quantity(
+        low=1.0,
+        low_open=True,
+        high=100.0,
+        default=None,
+        doc="shrink_factor of the calls that start from a previous solution (default: shrink_factor)",
+    )
     merit_defects: str = quantity(
         choices=("all", "beyond-tolerance"),
         default="all",
@@ -358,10 +365,14 @@ class ScvxAlgorithm:
         )
 
     def warm(self) -> ScvxAlgorithm:
-        """The algorithm of a call that starts from a previous solution."""
-        if self.warm_reject_ratio is None:
-            return self
-        return dataclasses.replace(self, reject_ratio=self.warm_reject_ratio)
+        """The algorithm of a call that starts from a previous solution: ``reject_ratio`` and
+        ``shrink_factor`` replaced by their ``warm_`` values where those are set."""
+        warm = {
+            name: value
+            for name, value in (("reject_ratio", self.warm_reject_ratio), ("shrink_factor", self.warm_shrink_factor))
+            if value is not None
+        }
+        return dataclasses.replace(self, **warm) if warm else self
 
 
 @dataclass(frozen=True)

@@ -37,5 +37,7 @@ def test_the_table_fins_guidance_file_is_the_default_with_its_overrides():
     assert flight.constraints.thrust_max_n < default.constraints.thrust_max_n  # a control margin
     assert flight.constraints.max_gimbal_deg < default.constraints.max_gimbal_deg
     assert flight.constraints.glide_slope_deg == default.constraints.glide_slope_deg
-    assert dataclasses.replace(flight.scvx, solver=default.scvx.solver) == default.scvx and flight.nodes == default.nodes
+    assert flight.scvx.warm_shrink_factor == flight.scvx.shrink_factor < default.scvx.warm_shrink_factor
+    same = dataclasses.replace(flight.scvx, solver=default.scvx.solver, warm_shrink_factor=default.scvx.warm_shrink_factor)
+    assert same == default.scvx and flight.nodes == default.nodes
     assert flight.scvx.solver.overrides() == {"iterative_refinement_enable": False}

@@ -396,23 +396,32 @@ def test_a_dispersed_start_no_first_guess_makes_feasible_is_continued_from_the_n
     assert len(runs) == 5 and runs[1] == options.fallback_after
 
 
-def test_warm_restarts_use_the_warm_reject_ratio_and_first_calls_the_cold_one(nominal, monkeypatch):
+def test_warm_restarts_use_the_warm_ratio_and_shrink_factor_and_first_calls_the_cold_ones(nominal, monkeypatch):
     from rlvdesign.guidance import guidance as guidance_module
 
     seen = []
 
     def recording(problem, guess, algorithm, *args):
-        seen.append(algorithm.reject_ratio)
+        seen.append((algorithm.reject_ratio, algorithm.shrink_factor))
         return solve_scvx(problem, guess, algorithm, *args)
 
     solve_scvx = guidance_module.solve_scvx
     monkeypatch.setattr(guidance_module, "solve_scvx", recording)
     small = guidance_for(VEHICLE, SCENARIO, SMALL)
     small.solve(20.0, nominal.reference(20.0).state, attitude_fixed=True, previous=nominal)
-    assert seen == [SMALL.scvx.warm_reject_ratio] and SMALL.scvx.warm_reject_ratio < SMALL.scvx.reject_ratio
+    cold = SMALL.scvx
+    assert seen == [(cold.warm_reject_ratio, cold.warm_shrink_factor)]
+    assert cold.warm_reject_ratio < cold.reject_ratio and cold.warm_shrink_factor > cold.shrink_factor
     seen.clear()
     small.solve(0.0, initial_state(SCENARIO), attitude_fixed=False)
-    assert seen and set(seen) == {SMALL.scvx.reject_ratio}  # point mass and 6-DoF solves alike
+    assert seen and set(seen) == {(cold.reject_ratio, cold.shrink_factor)}  # point mass and 6-DoF solves alike
+
+
+def test_warm_settings_default_to_the_cold_ones():
+    algorithm = dataclasses.replace(SETTINGS.scvx, warm_reject_ratio=None, warm_shrink_factor=None)
+    assert algorithm.warm() == algorithm
+    only_shrink = dataclasses.replace(algorithm, warm_shrink_factor=3.0).warm()
+    assert (only_shrink.reject_ratio, only_shrink.shrink_factor) == (algorithm.reject_ratio, 3.0)
 
 
 def test_injected_solver_failure_returns_the_previous_reference(nominal):
