@@ -321,11 +321,7 @@ class ScvxAlgorithm:
         doc="rho_0 of the calls that start from a previous solution (default: reject_ratio)",
     )
     warm_shrink_factor: float | None = quantity(
-        low=1.0,
-        low_open=True,
-        high=100.0,
-        default=None,
-        doc="shrink_factor of the calls that start from a previous solution (default: shrink_factor)",
+        low=1.0, low_open=True, high=100.0, default=None, doc="shrink_factor of the calls that start from a previous solution"
     )
     merit_defects: str = quantity(
         choices=("all", "beyond-tolerance"),
