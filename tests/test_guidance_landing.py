@@ -17,7 +17,7 @@ from rlvdesign.guidance import clarabel_assembly, cvxpy_statement
 from rlvdesign.guidance.cli import guide_main
 from rlvdesign.guidance.discretisation import discretise
 from rlvdesign.guidance.initial_guess import straight_line, time_shifted
-from rlvdesign.guidance.landing import QUATERNION, VELOCITY, body_axis, body_axis_jacobian
+from rlvdesign.guidance.landing import POSITION, QUATERNION, VELOCITY, body_axis, body_axis_jacobian
 from rlvdesign.guidance.models import ModelDispersion, guidance_for, initial_state
 from rlvdesign.guidance.point_mass import body_rates, lift, shortest_arc
 from rlvdesign.guidance.problem import Trajectory
@@ -294,6 +294,22 @@ def test_warm_restarts_along_the_nominal_become_feasible_within_four_iterations(
 @pytest.mark.xdist_group("nominal-warm-restarts")
 def test_warm_restarts_along_the_nominal_converge_within_eight_iterations(warm_restarts):
     assert [(time_s, warm.iterations) for time_s, _, warm in warm_restarts if warm.iterations > 8] == []
+
+
+@pytest.mark.xdist_group("nominal-warm-restarts")
+def test_warm_restarts_a_centimetre_off_the_nominal_stay_within_the_limits(nominal, guidance):
+    """The counts above are no knife edge: from the same states with 1 cm of noise on the position
+    the restarts still meet the limits (with the radius halved on rejection instead of
+    ``warm_shrink_factor``, those at t = 20 and 30 s took 10 iterations)."""
+    rng = np.random.default_rng(0)
+    beyond = []
+    for time_s in range(10, 90, 10):
+        state = np.array(guidance.solution_state(nominal, float(time_s)))
+        state[POSITION] += 0.01 * rng.standard_normal(3)
+        warm = guidance.solve(float(time_s), state, attitude_fixed=True, previous=nominal)
+        if not (warm.feasible_within(4) and warm.converged and warm.iterations <= 8):
+            beyond.append((time_s, warm.first_feasible_iteration, warm.iterations, warm.reason))
+    assert beyond == []
 
 
 @pytest.mark.xdist_group("refined-nominal")
