@@ -523,7 +523,13 @@ def test_guide_command_writes_the_json_summary(tmp_path, capsys):
         assert key in info
     assert code == (0 if info["feasible"] else 1)
     assert info["iterations"] == len(info["history"])
+    parts = (
+        "solver_time_s", "solver_interface_time_s", "propagation_time_s", "linearisation_time_s",
+        "assembly_time_s", "assessment_time_s",
+    )
     for entry in info["history"]:  # a state name and its share, for every solved subproblem
+        assert entry["discretisation_time_s"] == entry["propagation_time_s"] + entry["linearisation_time_s"]
+        assert min(entry[part] for part in parts) >= 0.0 and sum(entry[part] for part in parts) <= entry["wall_time_s"]
         if entry["status"] in ACCEPTED_STATUSES:
             assert entry["dominant_defect_state"] in STATE_NAMES and 0.0 < entry["dominant_defect_share"] <= 1.0
         else:

@@ -101,7 +101,12 @@ def summary(
                 "dominant_defect_state": None if it.dominant_defect_state is None else STATE_NAMES[it.dominant_defect_state],
                 "dominant_defect_share": it.dominant_defect_share,
                 "solver_time_s": it.solver_time_s,
+                "solver_interface_time_s": it.solver_interface_time_s,
+                "propagation_time_s": it.propagation_time_s,
+                "linearisation_time_s": it.linearisation_time_s,
                 "discretisation_time_s": it.discretisation_time_s,
+                "assembly_time_s": it.assembly_time_s,
+                "assessment_time_s": it.assessment_time_s,
                 "wall_time_s": it.wall_time_s,
             }
             for it in history
