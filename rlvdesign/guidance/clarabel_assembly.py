@@ -13,7 +13,7 @@ spends about as long again outside that timer, in the Python binding taking
 the arrays in (a two-variable problem takes ~11 us), which :func:`solve`
 reports as ``interface_time_s``. Clarabel's data-update path would skip both,
 but it keeps the first problem's equilibration: on the 37 subproblems of the
-nominal first call the updated solves differ from fresh ones by up to 1e-3
+nominal first call the updated solves differ from fresh ones by up to 1.4e-3
 (scaled) and take up to 12 more interior-point iterations; with equilibration
 off they match fresh solves bit for bit but take 2.2 times as long.
 

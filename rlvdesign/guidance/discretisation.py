@@ -254,15 +254,13 @@ def propagate_within(
     """
     if not 0.0 <= fraction <= 1.0:
         raise ValueError(f"fraction {fraction!r} of the interval is outside [0, 1]")
-    steps = max(1, math.ceil(fraction * interval_s / max_substep_s - 1e-9))
-    rates = _rates_of(dynamics)
-    u = np.vstack([u_start, u_end])
-
-    def rate(state: np.ndarray, step: int, stage: int) -> np.ndarray:
-        control = _blend(u, hold, fraction * _fraction(step, stage, steps))
-        return fraction * interval_s * rates(state, control)
-
-    return _rk4(rate, np.array(x, dtype=float)[None, :], steps, 1.0 / steps)[0]
+    # The first part of the interval is an interval of its own: its end control is the hold's
+    # value at the fraction (the zero-order hold reads the start control only); the second
+    # node's state is not read.
+    u_at_fraction = (1.0 - fraction) * np.asarray(u_start, dtype=float) + fraction * np.asarray(u_end, dtype=float)
+    x = np.asarray(x, dtype=float)
+    part = propagate(dynamics, np.vstack([x, x]), np.vstack([u_start, u_at_fraction]), fraction * interval_s, hold, max_substep_s)
+    return part.propagated[0]
 
 
 def propagate_intervals(
