@@ -20,7 +20,9 @@ from rlvdesign.dynamics.control_design import (
     reduced_pitch,
     reduced_yaw,
 )
+from rlvdesign.dynamics.generated import generated_module
 from rlvdesign.dynamics.guidance_model import GuidanceDynamics
+from rlvdesign.dynamics.layout import ALTITUDE, HORIZONTAL_POSITION, MASS, N_STATES, POSITION, QUATERNION, RATE, VELOCITY, VERTICAL_VELOCITY
 from rlvdesign.dynamics.physical_models import PhysicalModels
 from rlvdesign.dynamics.simulation_model import SimulationDynamics
 from rlvdesign.environment.gravity import STANDARD_GRAVITY_M_S2 as G0
@@ -145,6 +147,18 @@ def assert_jacobian(jacobian, differences, scales, f, tolerance=1e-6):
 GUIDANCE_STATE_SCALES = np.array([1e3, 1e3, 1e3, 1e3, 1e2, 1e2, 1e2, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1])
 CONTROL_STATE_SCALES = np.array([1e3, 1e2, 1e2, 1e2, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1])
 DEFLECTION_SCALES = np.full(4, 0.1)
+
+
+@pytest.mark.parametrize("model", ["guidance", "simulation"])
+def test_state_slices_partition_the_generated_models_states_in_order(model):
+    names = generated_module(model).STATES
+    assert len(names) == N_STATES
+    spans = [slice(MASS, MASS + 1), POSITION, VELOCITY, QUATERNION, RATE]
+    assert [i for span in spans for i in range(N_STATES)[span]] == list(range(N_STATES))
+    assert [names[i] for i in range(N_STATES)[POSITION]] == ["rx", "ry", "rz"]
+    assert names[ALTITUDE] == "rx" and names[VERTICAL_VELOCITY] == "vx"
+    assert [names[i] for i in range(N_STATES)[HORIZONTAL_POSITION]] == ["ry", "rz"]
+    assert [names[i] for i in range(N_STATES)[QUATERNION]] == ["q1", "q2", "q3", "q4"]
 
 
 def test_guidance_jacobians_match_finite_differences(guidance):

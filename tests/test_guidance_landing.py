@@ -11,13 +11,13 @@ import numpy as np
 import pytest
 
 from rlvdesign.designs import load_dispersions, load_guidance, load_scenario, load_vehicle
-from rlvdesign.dynamics.layout import STATE_NAMES
+from rlvdesign.dynamics.layout import POSITION, QUATERNION, STATE_NAMES, VELOCITY
 from rlvdesign.frames import dcm_body_from_inertial, euler_from_quaternion
 from rlvdesign.guidance import clarabel_assembly, cvxpy_statement
 from rlvdesign.guidance.cli import guide_main
 from rlvdesign.guidance.discretisation import discretise
 from rlvdesign.guidance.initial_guess import straight_line, time_shifted
-from rlvdesign.guidance.landing import POSITION, QUATERNION, VELOCITY, body_axis, body_axis_jacobian
+from rlvdesign.guidance.landing import body_axis, body_axis_jacobian
 from rlvdesign.guidance.models import ModelDispersion, guidance_for, initial_state
 from rlvdesign.guidance.point_mass import body_rates, lift, shortest_arc
 from rlvdesign.guidance.problem import Trajectory

@@ -13,12 +13,12 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from rlvdesign.dynamics.layout import ALTITUDE, MASS, QUATERNION, RATE, VELOCITY
 from rlvdesign.frames import quaternion_product, quaternion_rate
 from rlvdesign.sim.events import Ending, EventMonitor, tilt_rad
 from rlvdesign.sim.integrator import normalise_attitude, rk4, substep_count
 from rlvdesign.sim.loop import LoopTiming, run_loop
 from rlvdesign.sim.recorder import Channel
-from rlvdesign.sim.state import ALTITUDE, MASS, QUATERNION, RATE, VELOCITY
 
 G = 9.81
 EXHAUST_SPEED = 2700.0

@@ -29,9 +29,9 @@ import numpy as np
 import xarray as xr
 
 from ..designs import Dispersions, Scenario, design_path, load_control, load_dispersions, load_guidance, load_scenario, load_vehicle
+from ..dynamics.layout import POSITION
 from ..sim.settings import SIMULATION_FILE, load_simulation_settings
 from ..sim.simulator import FlightDesigns, simulate
-from ..sim.state import POSITION
 from .dispersed_flight import dispersed_flight
 from .outcome import ERROR, GuidanceFailure, classify
 from .sampling import CaseSample, sample_case

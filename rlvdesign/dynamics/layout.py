@@ -10,6 +10,31 @@ STATE_NAMES = ("m", "rx", "ry", "rz", "vx", "vy", "vz", "q1", "q2", "q3", "q4", 
 #: Control of the guidance model: thrust vector in body axes [N].
 GUIDANCE_INPUT_NAMES = ("thrust_x", "thrust_y", "thrust_z")
 
+
+def state_span(first: str, last: str) -> slice:
+    """The slice of the state from component ``first`` to ``last`` (both included)."""
+    return slice(STATE_NAMES.index(first), STATE_NAMES.index(last) + 1)
+
+
+#: Components of the state: 14 of them, the guidance's control 3.
+N_STATES, N_CONTROLS = len(STATE_NAMES), len(GUIDANCE_INPUT_NAMES)
+#: Mass [kg].
+MASS = STATE_NAMES.index("m")
+#: Altitude, the up component of r_I [m].
+ALTITUDE = STATE_NAMES.index("rx")
+#: Vertical velocity, the up component of v_I [m/s].
+VERTICAL_VELOCITY = STATE_NAMES.index("vx")
+#: Position r_I (up, east, north) [m].
+POSITION = state_span("rx", "rz")
+#: Its horizontal components (east, north) [m].
+HORIZONTAL_POSITION = state_span("ry", "rz")
+#: Inertial velocity v_I (up, east, north) [m/s].
+VELOCITY = state_span("vx", "vz")
+#: Attitude quaternion q_B^I, scalar last.
+QUATERNION = state_span("q1", "q4")
+#: Body angular rate w_B [rad/s].
+RATE = state_span("wx", "wz")
+
 #: Inputs of the simulation model: delivered thrust [N] and actual deflections [rad].
 SIMULATION_INPUT_NAMES = ("thrust", "beta_tvc_y", "beta_tvc_z", "beta_fin_y", "beta_fin_z")
 

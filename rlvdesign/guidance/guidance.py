@@ -21,10 +21,11 @@ from typing import Callable, NamedTuple
 import numpy as np
 
 from ..designs import GuidanceSettings, ScvxAlgorithm
+from ..dynamics.layout import MASS, QUATERNION
 from .homotopy import BlendedDynamics
 from .initial_guess import straight_line, time_shifted
 from .discretisation import hold_of, propagate_within
-from .landing import MASS, QUATERNION, Atmosphere, BoundaryConditions, LandingProblem
+from .landing import Atmosphere, BoundaryConditions, LandingProblem
 from .point_mass import N_POINT_MASS, PointMassProblem, lift
 from .problem import Dynamics, Trajectory
 from .result import GuidanceResult

@@ -13,8 +13,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..dynamics.layout import MASS, QUATERNION
 from ..environment.gravity import STANDARD_GRAVITY_M_S2
-from .landing import MASS, QUATERNION, LandingProblem
+from .landing import LandingProblem
 from .problem import Trajectory
 
 

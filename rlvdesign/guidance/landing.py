@@ -40,14 +40,24 @@ from typing import Protocol
 import numpy as np
 
 from ..designs import GuidanceSettings
+from ..dynamics.layout import (
+    ALTITUDE,
+    HORIZONTAL_POSITION,
+    MASS,
+    N_CONTROLS,
+    N_STATES,
+    POSITION,
+    QUATERNION,
+    RATE,
+    VELOCITY,
+    VERTICAL_VELOCITY,
+)
 from ..frames import dcm_body_from_inertial
 from .constraints import ConeConstraint, LinearConstraint, PathConstraint, constant_rows
 from .problem import Dynamics, Trajectory
 from .scaling import Scaling
 
-#: State layout.
-MASS, POSITION, VELOCITY, QUATERNION, RATE = 0, slice(1, 4), slice(4, 7), slice(7, 11), slice(11, 14)
-N_STATES, N_CONTROLS = 14, 3
+#: Columns of one node's (x, u).
 N_W = N_STATES + N_CONTROLS
 #: Upright attitude and zero rate, the target of every landing.
 UPRIGHT = np.array([0.0, 0.0, 0.0, 1.0])
@@ -115,7 +125,12 @@ def glide_slope(n_states: int, nodes: np.ndarray, glide_slope_deg: float, target
     width = n_states + N_CONTROLS
     tan_gs = math.tan(math.radians(glide_slope_deg))
     return ConeConstraint(
-        "glide slope (25)", nodes, selector([2, 3], width), -target_hat[1:], np.eye(width)[1] / tan_gs, -target_hat[0] / tan_gs
+        "glide slope (25)",
+        nodes,
+        selector(HORIZONTAL_POSITION, width),
+        -target_hat[1:],
+        np.eye(width)[ALTITUDE] / tan_gs,
+        -target_hat[0] / tan_gs,
     )
 
 
@@ -246,13 +261,13 @@ class LandingProblem:
         zero_w = np.zeros(N_W)
 
         mass = mass_bound(N_STATES, self.free_nodes(nodes, MASS), self.dry_mass_kg / sc.state[MASS])
-        target = self.boundary.target_position_m / sc.state[1]
+        target = self.boundary.target_position_m / sc.state[ALTITUDE]  # one length scale for r
         glide = glide_slope(N_STATES, self.free_nodes(nodes, POSITION), limits.glide_slope_deg, target)
 
         tilt_bound = math.sqrt((1.0 - math.cos(math.radians(limits.max_tilt_deg))) / 2.0)
         tilt = ConeConstraint("tilt (26)", self.free_nodes(nodes, QUATERNION), selector([8, 9]), np.zeros(2), zero_w, tilt_bound)
 
-        rate_bound = math.radians(limits.max_angular_rate_deg_s) / sc.state[11]
+        rate_bound = math.radians(limits.max_angular_rate_deg_s) / sc.state[RATE.start]
         rate = ConeConstraint("angular rate (27)", self.free_nodes(nodes, RATE), selector(RATE), np.zeros(3), zero_w, rate_bound)
 
         gimbal = thrust_cone("gimbal (30)", N_STATES, every, limits.max_gimbal_deg)
@@ -272,20 +287,21 @@ class LandingProblem:
         limits = self.settings.constraints
         sc = self.scaling
         g = np.zeros(N_W)
-        g[4] = -1.0
-        g[1] = -sc.state[1] / (limits.descent_corridor_time_constant_s * sc.state[4])
-        return constant_rows("descent corridor", self.free_nodes(nodes, slice(1, 7)), g, limits.descent_corridor_floor_m_s / sc.state[4])
+        g[VERTICAL_VELOCITY] = -1.0
+        g[ALTITUDE] = -sc.state[ALTITUDE] / (limits.descent_corridor_time_constant_s * sc.state[VERTICAL_VELOCITY])
+        free = self.free_nodes(nodes, slice(POSITION.start, VELOCITY.stop))
+        return constant_rows("descent corridor", free, g, limits.descent_corridor_floor_m_s / sc.state[VERTICAL_VELOCITY])
 
     # -- linearised constraints --------------------------------------------
 
     def dynamic_pressure(self, states: np.ndarray) -> np.ndarray:
         """Q = rho(h) |v|^2 / 2 [Pa] at each node (h = r_x, the altitude)."""
-        return 0.5 * self.atmosphere.density(states[:, 1]) * np.sum(states[:, VELOCITY] ** 2, axis=1)
+        return 0.5 * self.atmosphere.density(states[:, ALTITUDE]) * np.sum(states[:, VELOCITY] ** 2, axis=1)
 
     def angle_of_attack_active(self, reference: Trajectory) -> np.ndarray:
         """Nodes where the state-triggered constraint (39) is imposed: Q_ref > Q_max."""
         q_max = self.settings.constraints.max_dynamic_pressure_pa
-        free = self.free_nodes(reference.nodes, slice(4, 11))
+        free = self.free_nodes(reference.nodes, slice(VELOCITY.start, QUATERNION.stop))
         return free[self.dynamic_pressure(reference.states[free]) > q_max]
 
     def _angle_of_attack_terms(self, states: np.ndarray, density: np.ndarray):
@@ -306,7 +322,7 @@ class LandingProblem:
 
     def _angle_of_attack_scale(self) -> float:
         """Q_max times the speed scale: makes h_alpha dimensionless [Pa m/s]."""
-        return self.settings.constraints.max_dynamic_pressure_pa * self.scaling.state[4]
+        return self.settings.constraints.max_dynamic_pressure_pa * self.scaling.state[VERTICAL_VELOCITY]  # one speed scale for v
 
     def linearised_constraints(self, reference: Trajectory) -> list[LinearConstraint]:
         """Thrust floor (40), quaternion norm (38) and angle of attack (39) about ``reference``."""
@@ -326,7 +342,7 @@ class LandingProblem:
         active = self.angle_of_attack_active(reference)
         if active.size:
             states = reference.states[active]
-            density = self.atmosphere.density(states[:, 1])
+            density = self.atmosphere.density(states[:, ALTITUDE])
             trigger, value, dh_dv, dh_dq = self._angle_of_attack_terms(states, density)
             h = -trigger * value
             scale = self._angle_of_attack_scale()
@@ -350,7 +366,7 @@ class LandingProblem:
         limits = self.settings.constraints
         states = trajectory.states
         q_nodes = self.free_nodes(trajectory.nodes, QUATERNION)
-        density = self.atmosphere.density(states[:, 1])
+        density = self.atmosphere.density(states[:, ALTITUDE])
         trigger, value, _, _ = self._angle_of_attack_terms(states, density)
         return {
             "thrust floor (40)": thrust_floor_residual(trajectory.controls, limits.thrust_min_n, self.scaling.control[0]),

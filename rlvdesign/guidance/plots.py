@@ -12,8 +12,9 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
+from ..dynamics.layout import ALTITUDE, HORIZONTAL_POSITION, MASS, POSITION, QUATERNION, RATE
 from .guidance import Guidance
-from .landing import MASS, POSITION, QUATERNION, RATE, body_axis
+from .landing import body_axis
 from .result import GuidanceResult
 
 
@@ -64,8 +65,8 @@ def constraint_activity(result: GuidanceResult, guidance: Guidance):
     x, u, t = result.states, result.controls, result.times_s
     problem = guidance.problem(x[0], attitude_fixed=True)
     thrust = np.linalg.norm(u, axis=1)
-    lateral = np.linalg.norm(x[:, 2:4] - guidance.target_position_m[1:], axis=1)
-    height = x[:, 1] - guidance.target_position_m[0]
+    lateral = np.linalg.norm(x[:, HORIZONTAL_POSITION] - guidance.target_position_m[1:], axis=1)
+    height = x[:, ALTITUDE] - guidance.target_position_m[0]
     rows = [
         ("mass [t]", x[:, MASS] / 1e3, guidance.dry_mass_kg / 1e3, "min"),
         ("glide slope elevation [deg]", np.degrees(np.arctan2(height, lateral)), s.glide_slope_deg, "min"),

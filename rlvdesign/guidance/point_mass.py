@@ -34,17 +34,11 @@ import math
 import numpy as np
 
 from ..designs import PointMassInitialisation
+from ..dynamics.layout import ALTITUDE, MASS, N_CONTROLS, N_STATES, POSITION, QUATERNION, RATE, VELOCITY
 from ..frames import dcm_body_from_inertial, quaternion_conjugate, quaternion_product
 from .constraints import PathConstraint
 from .landing import (
-    MASS,
-    N_CONTROLS,
-    N_STATES,
-    POSITION,
-    QUATERNION,
-    RATE,
     UPRIGHT,
-    VELOCITY,
     LandingProblem,
     free_nodes,
     glide_slope,
@@ -139,7 +133,7 @@ class PointMassProblem:
         return [
             mass_bound(N_POINT_MASS, free_nodes(*fixed, MASS), self.landing.dry_mass_kg / sc.state[MASS]),
             glide_slope(N_POINT_MASS, free_nodes(*fixed, POSITION), limits.glide_slope_deg,
-                        self.landing.boundary.target_position_m / sc.state[1]),
+                        self.landing.boundary.target_position_m / sc.state[ALTITUDE]),
             thrust_cone("thrust pointing", N_POINT_MASS, every, limits.max_tilt_deg),
             thrust_bound(N_POINT_MASS, every, (limits.thrust_max_n - limits.thrust_min_n) / sc.control[0]),
         ]

@@ -16,8 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..dynamics.layout import MASS, POSITION, QUATERNION, VELOCITY
 from ..frames import euler_from_quaternion
-from .landing import MASS, POSITION, QUATERNION, VELOCITY
 from .problem import Trajectory
 from .scvx import Assessment, Iteration
 

@@ -19,7 +19,7 @@ import numpy as np
 
 from ..campaigns.executors import open_executor
 from ..designs import Dispersions, GuidanceSettings, Scenario, Vehicle
-from .landing import MASS, POSITION, VELOCITY
+from ..dynamics.layout import MASS, POSITION, VELOCITY
 from .models import ModelDispersion, guidance_for, initial_state
 from .result import GuidanceResult
 

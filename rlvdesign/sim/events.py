@@ -28,7 +28,7 @@ from typing import Callable
 import numpy as np
 from scipy.optimize import brentq
 
-from .state import ALTITUDE, MASS, QUATERNION
+from ..dynamics.layout import ALTITUDE, MASS, QUATERNION
 
 #: Tolerance of the located event time [s].
 EVENT_TIME_TOLERANCE_S = 1e-9

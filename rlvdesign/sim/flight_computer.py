@@ -26,6 +26,7 @@ import numpy as np
 
 from ..designs import Vehicle
 from ..dynamics.air_data import flow_angles
+from ..dynamics.layout import ALTITUDE, MASS, QUATERNION, VELOCITY
 from ..frames import dcm_body_from_inertial, euler_from_dcm
 from ..vehicle.effectiveness import fin_effectiveness, tvc_effectiveness
 from .actuation import AXES, Actuation
@@ -33,7 +34,6 @@ from .autopilot import Autopilot
 from .guidance_schedule import GuidanceSchedule, ReferenceTrack
 from .loop import INERTIAL_AXES
 from .recorder import Channel, vector_channels
-from .state import ALTITUDE, MASS, QUATERNION, VELOCITY
 
 #: Smallest cos(tilt) of the vertical correction: no more than twice the vertical need.
 _MIN_COS_TILT = 0.5

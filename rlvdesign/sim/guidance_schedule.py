@@ -27,7 +27,7 @@ from typing import Protocol
 
 import numpy as np
 
-from .state import POSITION, VELOCITY
+from ..dynamics.layout import POSITION, VELOCITY
 
 
 class GuidanceSolution(Protocol):

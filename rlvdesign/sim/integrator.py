@@ -16,7 +16,7 @@ from typing import Callable
 
 import numpy as np
 
-from .state import QUATERNION
+from ..dynamics.layout import QUATERNION
 
 Rate = Callable[[float, np.ndarray], np.ndarray]
 

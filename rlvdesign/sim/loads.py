@@ -19,11 +19,11 @@ import numpy as np
 
 from ..dynamics.aero_loads import body_coefficients, table_aero_loads_body
 from ..dynamics.air_data import air_data
+from ..dynamics.layout import ALTITUDE, MASS, QUATERNION, VELOCITY
 from ..dynamics.physical_models import PhysicalModels
 from ..frames import dcm_body_from_inertial, matvec, transpose
 from ..vehicle.fins import fin_loads_body
 from ..vehicle.tvc import tvc_loads_body
-from .state import ALTITUDE, MASS, QUATERNION, VELOCITY
 
 
 class InertialLoads(NamedTuple):

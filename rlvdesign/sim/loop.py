@@ -27,10 +27,10 @@ from typing import Callable, Protocol
 
 import numpy as np
 
+from ..dynamics.layout import ALTITUDE, VELOCITY
 from .events import Ending, EventMonitor
 from .integrator import rk4
 from .recorder import Channel, Recorder, vector_channels
-from .state import ALTITUDE, VELOCITY
 
 #: Plant rate: ``f(x, u, wind_I) -> x_dot``.
 PlantRate = Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]

@@ -27,6 +27,7 @@ import numpy as np
 from ..control.tables import GAINS_DIR, load_gain_table
 from ..designs import ControlSettings, GuidanceSettings, Scenario, Vehicle, load_control, load_guidance, load_vehicle
 from ..dynamics.evaluation import GeneratedModel
+from ..dynamics.layout import MASS, POSITION, QUATERNION, RATE, VELOCITY
 from ..dynamics.physical_models import PhysicalModels
 from ..environment import WindField
 from ..guidance.models import ModelDispersion, guidance_for, initial_state
@@ -40,7 +41,6 @@ from .loads import inertial_loads
 from .loop import INERTIAL_AXES, INPUT_CHANNELS, STATE_CHANNELS, WIND_CHANNELS, LoopTiming, run_loop
 from .result import FlightResult, FlightSummary, guidance_dataset
 from .settings import SimulationSettings, load_simulation_settings
-from .state import MASS, POSITION, QUATERNION, RATE, VELOCITY
 
 _STATE = slice(0, len(STATE_CHANNELS))
 _INPUTS = slice(_STATE.stop, _STATE.stop + len(INPUT_CHANNELS))
