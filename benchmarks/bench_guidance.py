@@ -45,10 +45,10 @@ import time
 import numpy as np
 
 from rlvdesign.designs import load_dispersions, load_guidance, load_scenario, load_vehicle
-from rlvdesign.dynamics.layout import STATE_NAMES
+from rlvdesign.dynamics.layout import POSITION, QUATERNION, RATE, STATE_NAMES, VELOCITY
 from rlvdesign.guidance.models import guidance_for, initial_state
+from rlvdesign.guidance.report import time_split
 from rlvdesign.guidance.robustness import solve_cases
-from rlvdesign.sim.state import POSITION, QUATERNION, RATE, VELOCITY
 
 #: Flight times of the warm re-solves [s].
 WARM_TIMES_S = tuple(float(t) for t in range(10, 90, 10))
@@ -83,26 +83,8 @@ SOLVER_CANDIDATES = (
 )
 
 
-#: Parts of an SCvx iteration: (label, Iteration attribute).
-PARTS = (
-    ("propagation", "propagation_time_s"),
-    ("linearisation", "linearisation_time_s"),
-    ("assembly", "assembly_time_s"),
-    ("solver", "solver_time_s"),
-    ("solver interface", "solver_interface_time_s"),
-    ("assessment", "assessment_time_s"),
-)
-
-
-def _split(history) -> dict[str, float]:
-    """Summed time of each part of the iterations [s], with ``other`` the rest of their wall time."""
-    parts = {label: sum(getattr(it, name) for it in history) for label, name in PARTS}
-    parts["other"] = sum(it.wall_time_s for it in history) - sum(parts.values())
-    return parts
-
-
 def _solve_line(label: str, result) -> str:
-    parts = _split(result.history)
+    parts = time_split(result.history)
     ratio = result.wall_time_s / max(result.solver_time_s, 1e-12)
     non_solver = sum(parts.values()) - parts["solver"]
     return (
@@ -115,7 +97,7 @@ def _solve_line(label: str, result) -> str:
 
 def _split_line(history) -> str:
     """Per-iteration means of every part of ``history`` and their shares of the solver time."""
-    parts = _split(history)
+    parts = time_split(history)
     iterations = max(len(history), 1)
     solver = max(parts["solver"], 1e-12)
     discretisation = parts["propagation"] + parts["linearisation"]

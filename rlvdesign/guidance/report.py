@@ -12,20 +12,48 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..dynamics.layout import STATE_NAMES
+from ..dynamics.layout import MASS, POSITION, QUATERNION, RATE, STATE_NAMES, VELOCITY
 from .discretisation import propagate_intervals
-from .landing import POSITION, VELOCITY
 from .problem import Dynamics
 from .result import GuidanceResult
 
 #: State groups reported in ``max_defect``: (key, columns).
 DEFECT_GROUPS = (
-    ("mass_kg", slice(0, 1)),
+    ("mass_kg", slice(MASS, MASS + 1)),
     ("position_m", POSITION),
     ("velocity_m_s", VELOCITY),
-    ("attitude", slice(7, 11)),
-    ("angular_rate_rad_s", slice(11, 14)),
+    ("attitude", QUATERNION),
+    ("angular_rate_rad_s", RATE),
 )
+
+
+#: Parts of an SCvx iteration's wall time: (label, :class:`~.scvx.Iteration` attribute).
+ITERATION_TIME_PARTS = (
+    ("propagation", "propagation_time_s"),
+    ("linearisation", "linearisation_time_s"),
+    ("assembly", "assembly_time_s"),
+    ("solver", "solver_time_s"),
+    ("solver interface", "solver_interface_time_s"),
+    ("assessment", "assessment_time_s"),
+)
+
+
+def time_split(history) -> dict[str, float]:
+    """Where the iterations' wall time went.
+
+    Parameters
+    ----------
+    history : sequence of Iteration
+
+    Returns
+    -------
+    dict
+        Summed time of each part of :data:`ITERATION_TIME_PARTS` over ``history``
+        and, under ``"other"``, the rest of the iterations' wall time (bookkeeping) [s].
+    """
+    parts = {label: float(sum(getattr(it, name) for it in history)) for label, name in ITERATION_TIME_PARTS}
+    parts["other"] = float(sum(it.wall_time_s for it in history)) - sum(parts.values())
+    return parts
 
 
 def open_loop_final_state(dynamics: Dynamics, result: GuidanceResult, max_substep_s: float) -> np.ndarray:
