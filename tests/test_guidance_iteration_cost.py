@@ -2,7 +2,8 @@
 
 * The vectorised ``rates`` of every guidance model is the ``f`` of its
   ``jacobians`` to the last bit (one elimination of common subexpressions),
-  so propagating with ``rates`` and linearising with ``jacobians`` sees one f.
+  so propagating with ``rates`` and linearising with ``jacobians`` sees one f;
+  so is the point-mass model's (the first call's 3-DoF problem).
 * The two-pass discretisation (state alone with its stage points, then the
   sensitivities from Jacobians at those points) equals the textbook one-pass
   integration of state and sensitivities together, to rounding.
@@ -18,9 +19,11 @@ import pytest
 from test_guidance_engine import VerticalLanding, tolerances
 
 from rlvdesign.designs import load_guidance
+from rlvdesign.dynamics.layout import VELOCITY
 from rlvdesign.dynamics.guidance_model import GUIDANCE_AERODYNAMICS, GuidanceDynamics
 from rlvdesign.guidance import scvx
 from rlvdesign.guidance.discretisation import discretise, linearise, propagate, substeps
+from rlvdesign.guidance.point_mass import N_POINT_MASS, PointMassDynamics
 
 SETTINGS = load_guidance()
 
@@ -49,6 +52,14 @@ def test_vectorised_rates_are_the_jacobians_f_to_the_last_bit(aerodynamics):
     x, u = descent_states(np.random.default_rng(11), 64)
     dynamics = GuidanceDynamics(aerodynamics=aerodynamics)
     assert np.array_equal(dynamics.rates(x, u), dynamics.evaluate(x, u)[0])
+
+
+def test_point_mass_rates_are_its_evaluations_f_to_the_last_bit():
+    x, u = descent_states(np.random.default_rng(12), 64)
+    dynamics = PointMassDynamics(GuidanceDynamics(), floor_thrust_n=20000.0)
+    y = x[:, :N_POINT_MASS]
+    y[:3, VELOCITY] = 0.0  # at rest the retro floor thrust points down
+    assert np.array_equal(dynamics.rates(y, u), dynamics.evaluate(y, u)[0])
 
 
 def one_pass_first_order_hold(dynamics, x, u, sigma_s, max_substep_s):

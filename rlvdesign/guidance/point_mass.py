@@ -88,11 +88,20 @@ class PointMassDynamics:
         d_retro_dv = -np.where(moving[:, :, None], projector / np.where(moving, speed, 1.0)[:, :, None], 0.0)
         return u - self.floor_thrust_n * unit, self.floor_thrust_n * d_retro_dv
 
-    def evaluate(self, y: np.ndarray, u: np.ndarray):
-        """``(f, A, B)`` of ``[m, r, v]`` for thrusts above the floor ``u`` (N, 3) [SI]."""
+    def _upright(self, y: np.ndarray) -> np.ndarray:
+        """The 14-states of points ``y`` at the upright attitude and zero rate."""
         x = np.zeros((y.shape[0], N_STATES))
         x[:, :N_POINT_MASS] = y
         x[:, QUATERNION] = UPRIGHT
+        return x
+
+    def rates(self, y: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """``f`` of ``[m, r, v]`` alone (no Jacobians), as :meth:`evaluate` gives it [SI]."""
+        return self.full.rates(self._upright(y), self.thrust(y, u)[0])[:, :N_POINT_MASS]
+
+    def evaluate(self, y: np.ndarray, u: np.ndarray):
+        """``(f, A, B)`` of ``[m, r, v]`` for thrusts above the floor ``u`` (N, 3) [SI]."""
+        x = self._upright(y)
         thrust, d_thrust_dv = self.thrust(y, u)
         f, A, B = self.full.evaluate(x, thrust)
         A = A[:, :N_POINT_MASS, :N_POINT_MASS].copy()
