@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
+from rlvdesign.dynamics import layout
 from rlvdesign.dynamics.control_design import (
     ControlDesignModel,
     OperatingPoint,
@@ -22,7 +23,6 @@ from rlvdesign.dynamics.control_design import (
 )
 from rlvdesign.dynamics.generated import generated_module
 from rlvdesign.dynamics.guidance_model import GuidanceDynamics
-from rlvdesign.dynamics.layout import ALTITUDE, HORIZONTAL_POSITION, MASS, N_STATES, POSITION, QUATERNION, RATE, VELOCITY, VERTICAL_VELOCITY
 from rlvdesign.dynamics.physical_models import PhysicalModels
 from rlvdesign.dynamics.simulation_model import SimulationDynamics
 from rlvdesign.environment.gravity import STANDARD_GRAVITY_M_S2 as G0
@@ -152,13 +152,21 @@ DEFLECTION_SCALES = np.full(4, 0.1)
 @pytest.mark.parametrize("model", ["guidance", "simulation"])
 def test_state_slices_partition_the_generated_models_states_in_order(model):
     names = generated_module(model).STATES
-    assert len(names) == N_STATES
-    spans = [slice(MASS, MASS + 1), POSITION, VELOCITY, QUATERNION, RATE]
-    assert [i for span in spans for i in range(N_STATES)[span]] == list(range(N_STATES))
-    assert [names[i] for i in range(N_STATES)[POSITION]] == ["rx", "ry", "rz"]
-    assert names[ALTITUDE] == "rx" and names[VERTICAL_VELOCITY] == "vx"
-    assert [names[i] for i in range(N_STATES)[HORIZONTAL_POSITION]] == ["ry", "rz"]
-    assert [names[i] for i in range(N_STATES)[QUATERNION]] == ["q1", "q2", "q3", "q4"]
+    assert len(names) == layout.N_STATES
+    spans = [slice(layout.MASS, layout.MASS + 1), layout.POSITION, layout.VELOCITY, layout.QUATERNION, layout.RATE]
+    assert [i for span in spans for i in range(layout.N_STATES)[span]] == list(range(layout.N_STATES))
+    assert [names[i] for i in range(layout.N_STATES)[layout.POSITION]] == ["rx", "ry", "rz"]
+    assert names[layout.ALTITUDE] == "rx" and names[layout.VERTICAL_VELOCITY] == "vx"
+    assert [names[i] for i in range(layout.N_STATES)[layout.HORIZONTAL_POSITION]] == ["ry", "rz"]
+    assert [names[i] for i in range(layout.N_STATES)[layout.QUATERNION]] == ["q1", "q2", "q3", "q4"]
+
+
+def test_control_design_state_slices_name_its_components():
+    names = generated_module("control_design").STATES
+    every = range(len(names))
+    assert names[layout.CONTROL_DESIGN_MASS] == "m"
+    assert [names[i] for i in every[layout.CONTROL_DESIGN_BODY_VELOCITY]] == ["vbx", "vby", "vbz"]
+    assert [names[i] for i in every[layout.CONTROL_DESIGN_EULER_ANGLES]] == ["phi", "theta", "psi"]
 
 
 def test_guidance_jacobians_match_finite_differences(guidance):

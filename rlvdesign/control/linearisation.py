@@ -36,6 +36,7 @@ import numpy as np
 
 from ..designs import Authority, Vehicle
 from ..dynamics.control_design import ControlDesignModel, OperatingPoint, PlaneSystem, control_moment_form
+from ..dynamics.layout import ALTITUDE, CONTROL_DESIGN_BODY_VELOCITY, QUATERNION
 from .plant import SisoPlant, siso_plant
 from .schedule import Slots
 from .tables import SlotRecord
@@ -61,10 +62,6 @@ REFERENCE_COLUMNS = (
     "thrust_y_n",
     "thrust_z_n",
 )
-
-#: Index of the altitude and of the quaternion in the guidance state.
-ALTITUDE = 1
-QUATERNION = slice(7, 11)
 
 #: Actuators each design configuration may steer with (a slot uses those with authority).
 DESIGN_ACTUATORS = {"tvc": ("tvc",), "control-moment": ("tvc", "fins")}
@@ -239,7 +236,7 @@ class Linearisation:
         mu_tvc, mu_fin = (float(v) for v in self.model.effectiveness(operating))
         altitude = np.asarray(point.altitude_m)
         density = float(self.model.models.atmosphere.density(altitude))
-        airspeed = float(np.linalg.norm(operating.state[1:4]))
+        airspeed = float(np.linalg.norm(operating.state[CONTROL_DESIGN_BODY_VELOCITY]))
         systems = {"pitch": self.model.pitch(operating), "yaw": self.model.yaw(operating)}
         return SlotLinearisation(point, systems, mu_tvc, mu_fin, 0.5 * density * airspeed**2)
 

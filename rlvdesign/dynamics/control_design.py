@@ -39,7 +39,18 @@ from ..frames import dcm_body_from_euler, dcm_body_from_inertial, euler_from_qua
 from ..vehicle.effectiveness import fin_effectiveness, tvc_effectiveness
 from .air_data import air_data
 from .evaluation import GeneratedModel
-from .layout import CONTROL_DESIGN_STATE_NAMES, DEFLECTION_NAMES
+from .layout import (
+    ALTITUDE,
+    CONTROL_DESIGN_BODY_VELOCITY,
+    CONTROL_DESIGN_EULER_ANGLES,
+    CONTROL_DESIGN_MASS,
+    CONTROL_DESIGN_STATE_NAMES,
+    DEFLECTION_NAMES,
+    MASS,
+    QUATERNION,
+    RATE,
+    VELOCITY,
+)
 from .physical_models import PhysicalModels
 
 #: States and inputs of the reduced pitch system (48).
@@ -94,17 +105,17 @@ class OperatingPoint:
         """
         x = np.asarray(x, dtype=float)
         thrust_body = np.asarray(thrust_body, dtype=float)
-        q = x[..., 7:11] / np.linalg.norm(x[..., 7:11], axis=-1, keepdims=True)
-        v_body = np.einsum("...ij,...j->...i", dcm_body_from_inertial(q), x[..., 4:7])
+        q = x[..., QUATERNION] / np.linalg.norm(x[..., QUATERNION], axis=-1, keepdims=True)
+        v_body = np.einsum("...ij,...j->...i", dcm_body_from_inertial(q), x[..., VELOCITY])
         thrust = np.linalg.norm(thrust_body, axis=-1)
         safe = np.where(thrust > 0.0, thrust, 1.0)
         beta_y = -np.arcsin(np.clip(thrust_body[..., 2] / safe, -1.0, 1.0))
         beta_z = np.arctan2(thrust_body[..., 1], thrust_body[..., 0])
         zero = np.zeros_like(thrust)
         return cls(
-            state=np.concatenate([x[..., :1], v_body, x[..., 11:14], euler_from_quaternion(q)], axis=-1),
+            state=np.concatenate([x[..., MASS : MASS + 1], v_body, x[..., RATE], euler_from_quaternion(q)], axis=-1),
             deflections=np.stack([beta_y, np.where(thrust > 0.0, beta_z, 0.0), zero, zero], axis=-1),
-            altitude_m=x[..., 1],
+            altitude_m=x[..., ALTITUDE],
             thrust_n=thrust,
             wind_m_s=np.broadcast_to(np.asarray(wind_m_s, dtype=float), x.shape[:-1] + (3,)),
         )
@@ -233,11 +244,11 @@ class ControlDesignModel:
     def effectiveness(self, point: OperatingPoint) -> tuple[np.ndarray, np.ndarray]:
         """Control effectiveness ``(mu_TVC, mu_fin)`` (50)-(51) [rad/s^2 per rad] at a point."""
         state = np.asarray(point.state, dtype=float)
-        mass = state[..., 0]
+        mass = state[..., CONTROL_DESIGN_MASS]
         wind_body = np.einsum(
-            "...ij,...j->...i", dcm_body_from_euler(state[..., 7:10]), np.asarray(point.wind_m_s, dtype=float)
+            "...ij,...j->...i", dcm_body_from_euler(state[..., CONTROL_DESIGN_EULER_ANGLES]), np.asarray(point.wind_m_s, dtype=float)
         )
-        flow = air_data(state[..., 1:4] - wind_body)
+        flow = air_data(state[..., CONTROL_DESIGN_BODY_VELOCITY] - wind_body)
         dynamic_pressure = 0.5 * self.models.atmosphere.density(np.asarray(point.altitude_m, dtype=float)) * flow.airspeed**2
         (x_cg, _, j_transverse), _ = self.models.mass_properties.properties(mass)
         vehicle = self.models.vehicle

@@ -10,31 +10,6 @@ STATE_NAMES = ("m", "rx", "ry", "rz", "vx", "vy", "vz", "q1", "q2", "q3", "q4", 
 #: Control of the guidance model: thrust vector in body axes [N].
 GUIDANCE_INPUT_NAMES = ("thrust_x", "thrust_y", "thrust_z")
 
-
-def state_span(first: str, last: str) -> slice:
-    """The slice of the state from component ``first`` to ``last`` (both included)."""
-    return slice(STATE_NAMES.index(first), STATE_NAMES.index(last) + 1)
-
-
-#: Components of the state: 14 of them, the guidance's control 3.
-N_STATES, N_CONTROLS = len(STATE_NAMES), len(GUIDANCE_INPUT_NAMES)
-#: Mass [kg].
-MASS = STATE_NAMES.index("m")
-#: Altitude, the up component of r_I [m].
-ALTITUDE = STATE_NAMES.index("rx")
-#: Vertical velocity, the up component of v_I [m/s].
-VERTICAL_VELOCITY = STATE_NAMES.index("vx")
-#: Position r_I (up, east, north) [m].
-POSITION = state_span("rx", "rz")
-#: Its horizontal components (east, north) [m].
-HORIZONTAL_POSITION = state_span("ry", "rz")
-#: Inertial velocity v_I (up, east, north) [m/s].
-VELOCITY = state_span("vx", "vz")
-#: Attitude quaternion q_B^I, scalar last.
-QUATERNION = state_span("q1", "q4")
-#: Body angular rate w_B [rad/s].
-RATE = state_span("wx", "wz")
-
 #: Inputs of the simulation model: delivered thrust [N] and actual deflections [rad].
 SIMULATION_INPUT_NAMES = ("thrust", "beta_tvc_y", "beta_tvc_z", "beta_fin_y", "beta_fin_z")
 
@@ -63,6 +38,45 @@ PARAMETER_NAMES = (
     "fin_aspect_ratio",
     "earth_radius_m",
 )
+
+
+def state_span(first: str, last: str, names: tuple[str, ...] = STATE_NAMES) -> slice:
+    """The slice of a state from component ``first`` to ``last`` (both included).
+
+    Parameters
+    ----------
+    first, last : str
+        Component names.
+    names : tuple of str
+        The state's component order (by default :data:`STATE_NAMES`).
+    """
+    return slice(names.index(first), names.index(last) + 1)
+
+
+#: Components of the state: 14 of them, the guidance's control 3.
+N_STATES, N_CONTROLS = len(STATE_NAMES), len(GUIDANCE_INPUT_NAMES)
+#: Mass [kg].
+MASS = STATE_NAMES.index("m")
+#: Altitude, the up component of r_I [m].
+ALTITUDE = STATE_NAMES.index("rx")
+#: Vertical velocity, the up component of v_I [m/s].
+VERTICAL_VELOCITY = STATE_NAMES.index("vx")
+#: Position r_I (up, east, north) [m].
+POSITION = state_span("rx", "rz")
+#: Its horizontal components (east, north) [m].
+HORIZONTAL_POSITION = state_span("ry", "rz")
+#: Inertial velocity v_I (up, east, north) [m/s].
+VELOCITY = state_span("vx", "vz")
+#: Attitude quaternion q_B^I, scalar last.
+QUATERNION = state_span("q1", "q4")
+#: Body angular rate w_B [rad/s].
+RATE = state_span("wx", "wz")
+#: Mass [kg] in the control-design state.
+CONTROL_DESIGN_MASS = CONTROL_DESIGN_STATE_NAMES.index("m")
+#: Body velocity v_B [m/s] in the control-design state.
+CONTROL_DESIGN_BODY_VELOCITY = state_span("vbx", "vbz", CONTROL_DESIGN_STATE_NAMES)
+#: Euler angles (phi, theta, psi) [rad] in the control-design state.
+CONTROL_DESIGN_EULER_ANGLES = state_span("phi", "psi", CONTROL_DESIGN_STATE_NAMES)
 
 
 def partial_name(output_name: str, argument: int) -> str:

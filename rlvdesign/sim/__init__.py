@@ -3,7 +3,6 @@
 Modules, one idea each:
 
 * :mod:`.settings`: schema of ``designs/simulation.toml``;
-* :mod:`.state`: layout of the 14-component state;
 * :mod:`.integrator`: fixed-step RK4 between ticks, unit quaternion kept;
 * :mod:`.events`: touchdown, dry mass and tilt events located inside a tick;
 * :mod:`.recorder`: per-tick channels into an xarray Dataset;
