@@ -22,6 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
+from rlvdesign.dynamics.layout import MASS, N_STATES, POSITION, QUATERNION, RATE, VELOCITY
+
 REPOSITORY = Path(__file__).resolve().parent.parent
 
 
@@ -36,15 +38,13 @@ def _median_seconds(function, repeats: int, number: int = 1) -> float:
 
 
 def _nodes(count: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
-    x = np.empty((count, 14))
-    x[:, 0] = np.linspace(14000.0, 4000.0, count)
-    x[:, 1] = np.linspace(25000.0, 0.0, count)
-    x[:, 2] = 0.0
-    x[:, 3] = np.linspace(-15000.0, 0.0, count)
-    x[:, 4:7] = np.column_stack([np.linspace(-850.0, -5.0, count), np.zeros(count), np.linspace(90.0, 0.0, count)])
+    x = np.empty((count, N_STATES))
+    x[:, MASS] = np.linspace(14000.0, 4000.0, count)
+    x[:, POSITION] = np.column_stack([np.linspace(25000.0, 0.0, count), np.zeros(count), np.linspace(-15000.0, 0.0, count)])
+    x[:, VELOCITY] = np.column_stack([np.linspace(-850.0, -5.0, count), np.zeros(count), np.linspace(90.0, 0.0, count)])
     q = rng.normal(scale=0.05, size=(count, 4)) + [0.0, 0.0, 0.0, 1.0]
-    x[:, 7:11] = q / np.linalg.norm(q, axis=1, keepdims=True)
-    x[:, 11:14] = rng.normal(scale=0.02, size=(count, 3))
+    x[:, QUATERNION] = q / np.linalg.norm(q, axis=1, keepdims=True)
+    x[:, RATE] = rng.normal(scale=0.02, size=(count, 3))
     u = np.column_stack([np.linspace(3e4, 6e5, count), rng.normal(scale=1e4, size=(count, 2))])
     return x, u
 
