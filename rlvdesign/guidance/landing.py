@@ -51,12 +51,15 @@ from ..dynamics.layout import (
     RATE,
     VELOCITY,
     VERTICAL_VELOCITY,
+    state_span,
 )
 from ..frames import dcm_body_from_inertial
 from .constraints import ConeConstraint, LinearConstraint, PathConstraint, constant_rows
 from .problem import Dynamics, Trajectory
 from .scaling import Scaling
 
+#: Quaternion components of the tilt row (26): q2, q3.
+_TILT_COMPONENTS = state_span("q2", "q3")
 #: Columns of one node's (x, u).
 N_W = N_STATES + N_CONTROLS
 #: Upright attitude and zero rate, the target of every landing.
@@ -265,7 +268,7 @@ class LandingProblem:
         glide = glide_slope(N_STATES, self.free_nodes(nodes, POSITION), limits.glide_slope_deg, target)
 
         tilt_bound = math.sqrt((1.0 - math.cos(math.radians(limits.max_tilt_deg))) / 2.0)
-        tilt = ConeConstraint("tilt (26)", self.free_nodes(nodes, QUATERNION), selector([8, 9]), np.zeros(2), zero_w, tilt_bound)
+        tilt = ConeConstraint("tilt (26)", self.free_nodes(nodes, QUATERNION), selector(_TILT_COMPONENTS), np.zeros(2), zero_w, tilt_bound)
 
         rate_bound = math.radians(limits.max_angular_rate_deg_s) / sc.state[RATE.start]
         rate = ConeConstraint("angular rate (27)", self.free_nodes(nodes, RATE), selector(RATE), np.zeros(3), zero_w, rate_bound)
