@@ -297,14 +297,14 @@ def test_warm_restarts_along_the_nominal_converge_within_eight_iterations(warm_r
 
 
 @pytest.mark.xdist_group("nominal-warm-restarts")
-def test_warm_restarts_a_centimetre_off_the_nominal_stay_within_the_limits(nominal, guidance):
+def test_warm_restarts_a_centimetre_off_the_nominal_stay_within_the_limits(warm_restarts, nominal, guidance):
     """The counts above are no knife edge: from the same states with 1 cm of noise on the position
     the restarts still meet the limits (with the radius halved on rejection instead of
     ``warm_shrink_factor``, those at t = 20 and 30 s took 10 iterations)."""
     rng = np.random.default_rng(0)
     beyond = []
-    for time_s in range(10, 90, 10):
-        state = np.array(guidance.solution_state(nominal, float(time_s)))
+    for time_s, exact, _ in warm_restarts:
+        state = np.array(exact)
         state[POSITION] += 0.01 * rng.standard_normal(3)
         warm = guidance.solve(float(time_s), state, attitude_fixed=True, previous=nominal)
         if not (warm.feasible_within(4) and warm.converged and warm.iterations <= 8):
